@@ -1,0 +1,401 @@
+//! Configuration: `config.toml` (every knob, with the same defaults compiled in), checked into a
+//! [`ValidConfig`] before use. Errors name the file, the line and the key.
+
+use crate::elicit::EngineConfig;
+use crate::input_error::{InputError, line_of_key};
+use crate::optim;
+use crate::query::{Method, SynthesisConfig};
+use crate::reward::{SamplerConfig, UpdateRule, Weights, norm};
+use crate::teacher::Teacher;
+use crate::world::{Bounds, Dynamics, Road, World};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The original code's w_true (auto.py `W`) in the paper's order: road boundary, lanes, speed,
+/// heading, collision.
+pub const PAPER_W_TRUE: Weights = [
+    -0.09797175,
+    0.16396617,
+    -0.11460562,
+    0.87186561,
+    -0.43615655,
+];
+
+/// The whole configuration as written in a file (unchecked).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    pub world: WorldSection,
+    pub posterior: PosteriorSection,
+    pub synthesis: SynthesisSection,
+    pub oracle: OracleSection,
+    pub tui: TuiSection,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WorldSection {
+    pub dt: f64,
+    pub friction: f64,
+}
+
+impl Default for WorldSection {
+    fn default() -> Self {
+        let d = Dynamics::default();
+        WorldSection {
+            dt: d.dt,
+            friction: d.friction,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PosteriorSection {
+    pub update: String,
+    pub samples: usize,
+    pub burn_in: usize,
+    pub thin: usize,
+    pub adapt_interval: usize,
+    pub initial_sd: f64,
+}
+
+impl Default for PosteriorSection {
+    fn default() -> Self {
+        let s = SamplerConfig::default();
+        PosteriorSection {
+            update: UpdateRule::Hinge.name().into(),
+            samples: s.samples,
+            burn_in: s.burn_in,
+            thin: s.thin,
+            adapt_interval: s.adapt_interval,
+            initial_sd: s.initial_sd,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SynthesisSection {
+    pub restarts: usize,
+    pub max_iters: u64,
+    pub tol_grad: f64,
+    pub tol_cost: f64,
+    pub planner_max_iters: u64,
+    pub candidates: usize,
+}
+
+impl Default for SynthesisSection {
+    fn default() -> Self {
+        let s = SynthesisConfig::default();
+        SynthesisSection {
+            restarts: s.restarts,
+            max_iters: s.optimizer.max_iters,
+            tol_grad: s.optimizer.tol_grad,
+            tol_cost: s.optimizer.tol_cost,
+            planner_max_iters: s.planner.max_iters,
+            candidates: s.candidates,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OracleSection {
+    pub method: String,
+    pub teacher: String,
+    pub w_true: Vec<f64>,
+    pub queries: usize,
+    pub seed: u64,
+}
+
+impl Default for OracleSection {
+    fn default() -> Self {
+        OracleSection {
+            method: Method::Active.name().into(),
+            teacher: "ideal".into(),
+            w_true: PAPER_W_TRUE.to_vec(),
+            queries: 200,
+            seed: 1,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TuiSection {
+    pub queries: usize,
+    pub plot: String,
+}
+
+impl Default for TuiSection {
+    fn default() -> Self {
+        TuiSection {
+            queries: 20,
+            plot: "ascii".into(),
+        }
+    }
+}
+
+/// How the TUI draws lane plots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlotStyle {
+    Ascii,
+    Braille,
+}
+
+impl PlotStyle {
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "ascii" => Some(PlotStyle::Ascii),
+            "braille" => Some(PlotStyle::Braille),
+            _ => None,
+        }
+    }
+}
+
+/// Settings of a headless oracle run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OracleConfig {
+    pub teacher: Teacher,
+    pub w_true: Weights,
+    pub queries: usize,
+}
+
+/// Settings of the interactive TUI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TuiConfig {
+    pub queries: usize,
+    pub plot: PlotStyle,
+}
+
+/// A checked configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidConfig {
+    pub engine: EngineConfig,
+    pub oracle: OracleConfig,
+    pub tui: TuiConfig,
+    /// The configuration it was checked from (as recorded in session files).
+    pub raw: Config,
+}
+
+/// Parse `--w-true`-style text: five comma-separated numbers, not all zero; normalised.
+pub fn parse_weights(s: &str) -> Result<Weights, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 5 {
+        return Err(format!(
+            "expected 5 comma-separated numbers (road boundary, lanes, speed, heading, collision), got {}",
+            parts.len()
+        ));
+    }
+    let mut w = [0.0; 5];
+    for (slot, p) in w.iter_mut().zip(&parts) {
+        *slot = p
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("`{p}` is not a number"))?;
+    }
+    normalized(&w)
+}
+
+fn normalized(w: &[f64]) -> Result<Weights, String> {
+    let arr: Weights = w
+        .try_into()
+        .map_err(|_| format!("needs exactly 5 weights, got {}", w.len()))?;
+    if arr.iter().any(|x| !x.is_finite()) {
+        return Err("weights must be finite numbers".into());
+    }
+    let n = norm(&arr);
+    if n == 0.0 {
+        return Err("weights must not all be zero".into());
+    }
+    Ok(arr.map(|x| x / n))
+}
+
+impl Config {
+    /// Read and parse a config file (not yet checked).
+    pub fn load(path: &Path) -> Result<(Config, String), InputError> {
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| InputError::new(&shown, format!("cannot read: {e}")))?;
+        let cfg: Config =
+            toml::from_str(&text).map_err(|e| InputError::from_toml(&shown, &text, &e))?;
+        Ok((cfg, text))
+    }
+
+    /// Check every value. `source` and `text` locate errors (text may be empty for defaults).
+    pub fn validate(&self, source: &str, text: &str) -> Result<ValidConfig, InputError> {
+        let err = |section: &str, key: &str, msg: String| {
+            let mut e = InputError::new(source, msg).with_key(format!("{section}.{key}"));
+            if let Some(line) = line_of_key(text, section, key) {
+                e = e.at_line(line);
+            }
+            e
+        };
+        let positive = |section: &str, key: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(err(section, key, format!("must be a number > 0, got {v}")))
+            }
+        };
+        let at_least_one = |section: &str, key: &str, v: u64| {
+            if v >= 1 {
+                Ok(())
+            } else {
+                Err(err(section, key, format!("must be ≥ 1, got {v}")))
+            }
+        };
+        let w = &self.world;
+        positive("world", "dt", w.dt)?;
+        if !(w.friction.is_finite() && w.friction >= 0.0) {
+            return Err(err("world", "friction", format!("must be ≥ 0, got {}", w.friction)));
+        }
+        let p = &self.posterior;
+        let rule = UpdateRule::parse(&p.update).ok_or_else(|| {
+            err(
+                "posterior",
+                "update",
+                format!("unknown update `{}`: expected hinge (eq. 14) or logistic (eq. 8)", p.update),
+            )
+        })?;
+        at_least_one("posterior", "samples", p.samples as u64)?;
+        at_least_one("posterior", "thin", p.thin as u64)?;
+        at_least_one("posterior", "adapt_interval", p.adapt_interval as u64)?;
+        positive("posterior", "initial_sd", p.initial_sd)?;
+        let s = &self.synthesis;
+        at_least_one("synthesis", "max_iters", s.max_iters)?;
+        at_least_one("synthesis", "planner_max_iters", s.planner_max_iters)?;
+        at_least_one("synthesis", "candidates", s.candidates as u64)?;
+        if s.restarts > 1000 {
+            return Err(err("synthesis", "restarts", format!("must be ≤ 1000, got {}", s.restarts)));
+        }
+        if !(s.tol_grad.is_finite() && s.tol_grad >= 0.0) {
+            return Err(err("synthesis", "tol_grad", format!("must be ≥ 0, got {}", s.tol_grad)));
+        }
+        if !(s.tol_cost.is_finite() && s.tol_cost >= 0.0) {
+            return Err(err("synthesis", "tol_cost", format!("must be ≥ 0, got {}", s.tol_cost)));
+        }
+        let o = &self.oracle;
+        let method = Method::parse(&o.method).ok_or_else(|| {
+            err(
+                "oracle",
+                "method",
+                format!("unknown method `{}`: expected active, non-active or non-synthesis", o.method),
+            )
+        })?;
+        let teacher = Teacher::parse(&o.teacher).map_err(|m| err("oracle", "teacher", m))?;
+        let w_true = normalized(&o.w_true).map_err(|m| err("oracle", "w_true", m))?;
+        at_least_one("oracle", "queries", o.queries as u64)?;
+        let t = &self.tui;
+        at_least_one("tui", "queries", t.queries as u64)?;
+        let plot = PlotStyle::parse(&t.plot).ok_or_else(|| {
+            err("tui", "plot", format!("unknown plot `{}`: expected ascii or braille", t.plot))
+        })?;
+        let optimizer = optim::Settings {
+            max_iters: s.max_iters,
+            tol_grad: s.tol_grad,
+            tol_cost: s.tol_cost,
+            ..optim::Settings::default()
+        };
+        Ok(ValidConfig {
+            engine: EngineConfig {
+                world: World {
+                    dynamics: Dynamics {
+                        dt: w.dt,
+                        friction: w.friction,
+                    },
+                    road: Road::default(),
+                },
+                bounds: Bounds::default(),
+                rule,
+                sampler: SamplerConfig {
+                    samples: p.samples,
+                    burn_in: p.burn_in,
+                    thin: p.thin,
+                    adapt_interval: p.adapt_interval,
+                    initial_sd: p.initial_sd,
+                },
+                synthesis: SynthesisConfig {
+                    restarts: s.restarts,
+                    optimizer,
+                    planner: optim::Settings {
+                        max_iters: s.planner_max_iters,
+                        ..optimizer
+                    },
+                    candidates: s.candidates,
+                },
+                method,
+                seed: o.seed,
+            },
+            oracle: OracleConfig {
+                teacher,
+                w_true,
+                queries: o.queries,
+            },
+            tui: TuiConfig {
+                queries: t.queries,
+                plot,
+            },
+            raw: self.clone(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped() -> (Config, String) {
+        Config::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("config.toml")).expect("loads")
+    }
+
+    #[test]
+    fn shipped_file_equals_compiled_defaults() {
+        let (cfg, text) = shipped();
+        assert_eq!(cfg, Config::default());
+        let v = cfg.validate("config.toml", &text).expect("valid");
+        assert_eq!(v.engine, EngineConfig::default());
+        // Every knob of the file is documented by a comment above or beside it.
+        for (i, line) in text.lines().enumerate() {
+            let l = line.trim();
+            if l.contains('=') && !l.starts_with('#') {
+                let prev = text.lines().nth(i.wrapping_sub(1)).unwrap_or("");
+                assert!(l.contains('#') || prev.trim().starts_with('#'), "undocumented: {l}");
+            }
+        }
+    }
+
+    #[test]
+    fn errors_name_line_and_key() {
+        let (_, text) = shipped();
+        let cases = [
+            (text.replace("thin = 10", "thin = 10\nthinn = 3"), "posterior.thinn"),
+            (text.replace("samples = 2000", "samples = \"many\""), "posterior.samples"),
+            (text.replace("samples = 2000", "samples = -5"), "posterior.samples"),
+            (text.replace("samples = 2000", "samples = 0"), "posterior.samples"),
+            (text.replace("method = \"active\"", "method = \"passive\""), "oracle.method"),
+        ];
+        for (bad, key) in cases {
+            let result = toml::from_str::<Config>(&bad)
+                .map_err(|e| InputError::from_toml("c.toml", &bad, &e))
+                .and_then(|c| c.validate("c.toml", &bad));
+            let e = result.expect_err(key);
+            assert_eq!(e.key.as_deref(), Some(key), "{e}");
+            let line = e.line.expect("line");
+            assert!(bad.lines().nth(line - 1).unwrap_or("").contains(key.rsplit('.').next().unwrap_or("")), "{e}");
+        }
+    }
+
+    #[test]
+    fn weights_parse_and_normalise() {
+        let w = parse_weights("0, 0, 0, 2, 0").expect("ok");
+        assert_eq!(w, [0.0, 0.0, 0.0, 1.0, 0.0]);
+        assert!(parse_weights("1,2,3").is_err());
+        assert!(parse_weights("1,2,3,x,5").is_err());
+        assert!(parse_weights("0,0,0,0,0").is_err());
+        assert!((norm(&PAPER_W_TRUE) - 1.0).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,209 @@
+//! The learning loop of Alg. 1 as a value you step: sample, generate a query, take an answer,
+//! update. Every face (TUI, headless oracle, replay, experiments) drives this one loop.
+
+use crate::query::{Context, Method, Query, QueryGenerator, SynthesisConfig, make_generator};
+use crate::reward::{
+    AdaptiveMetropolis, Answer, Comparison, Posterior, SamplerConfig, Samples, UpdateRule,
+    Weights, alignment,
+};
+use crate::rng::{Purpose, Stream};
+use crate::world::{Bounds, World};
+use std::time::Instant;
+
+/// Everything the engine needs to know, already checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EngineConfig {
+    pub world: World,
+    pub bounds: Bounds,
+    pub rule: UpdateRule,
+    pub sampler: SamplerConfig,
+    pub synthesis: SynthesisConfig,
+    pub method: Method,
+    pub seed: u64,
+}
+
+impl Default for EngineConfig {
+    fn default() -> Self {
+        EngineConfig {
+            world: World::default(),
+            bounds: Bounds::default(),
+            rule: UpdateRule::Hinge,
+            sampler: SamplerConfig::default(),
+            synthesis: SynthesisConfig::default(),
+            method: Method::Active,
+            seed: 1,
+        }
+    }
+}
+
+/// How long the last steps took, in milliseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timing {
+    /// Posterior sampling after the last answer (or of the prior).
+    pub sample_ms: f64,
+    /// Generation of the current query.
+    pub generate_ms: f64,
+}
+
+impl Timing {
+    /// Time per query: sampling plus generation.
+    pub fn total_ms(&self) -> f64 {
+        self.sample_ms + self.generate_ms
+    }
+}
+
+/// One elicitation: the posterior, its current samples, and the query on screen.
+pub struct Elicitation {
+    config: EngineConfig,
+    sampler: AdaptiveMetropolis,
+    generator: Box<dyn QueryGenerator>,
+    posterior: Posterior,
+    samples: Samples,
+    asked: Vec<Query>,
+    pending: Option<Query>,
+    timing: Timing,
+}
+
+impl Elicitation {
+    /// A fresh elicitation: the prior and its samples.
+    pub fn new(config: EngineConfig) -> Self {
+        let mut e = Elicitation::new_unsampled(config);
+        e.resample();
+        e
+    }
+
+    /// Rebuild from recorded answers (resume, replay, a reference prior): each (query, answer)
+    /// is added without re-synthesis; the samples are those of the last posterior.
+    pub fn with_history(config: EngineConfig, history: &[(Query, Answer)]) -> Self {
+        let mut e = Elicitation::new_unsampled(config);
+        for (q, a) in history {
+            e.posterior.add(Comparison {
+                psi: q.psi,
+                answer: *a,
+            });
+            e.asked.push(q.clone());
+        }
+        e.resample();
+        e
+    }
+
+    fn new_unsampled(config: EngineConfig) -> Self {
+        let generator = make_generator(
+            config.method,
+            &config.synthesis,
+            &config.world,
+            &config.bounds,
+            config.seed,
+        );
+        Elicitation {
+            sampler: AdaptiveMetropolis::new(config.sampler),
+            posterior: Posterior::prior(config.rule),
+            config,
+            generator,
+            samples: Samples {
+                w: Vec::new(),
+                acceptance: 0.0,
+            },
+            asked: Vec::new(),
+            pending: None,
+            timing: Timing::default(),
+        }
+    }
+
+    /// Draw the samples of the current posterior (Alg. 1, line 5). The draws depend only on the
+    /// seed and the number of answers.
+    fn resample(&mut self) {
+        let t = Instant::now();
+        let mut rng = Stream::new(self.config.seed, Purpose::Sampler, self.posterior.len() as u64);
+        self.samples = self.sampler.sample(&self.posterior, &mut rng);
+        self.timing.sample_ms = t.elapsed().as_secs_f64() * 1e3;
+    }
+
+    fn generate(&mut self) -> Query {
+        let t = Instant::now();
+        let ctx = Context {
+            world: &self.config.world,
+            bounds: &self.config.bounds,
+            samples: &self.samples,
+            rule: self.config.rule,
+            answers: self.posterior.len(),
+        };
+        let mut rng = Stream::new(self.config.seed, Purpose::Query, self.posterior.len() as u64);
+        let q = self.generator.generate(&ctx, &mut rng);
+        self.timing.generate_ms = t.elapsed().as_secs_f64() * 1e3;
+        q
+    }
+
+    /// The query to show now (Alg. 1, line 6), generated on first call after each answer. The
+    /// draws depend only on the seed and the number of answers.
+    pub fn next_query(&mut self) -> &Query {
+        let q = match self.pending.take() {
+            Some(q) => q,
+            None => self.generate(),
+        };
+        self.pending.insert(q)
+    }
+
+    /// The query shown, if one has been generated and not yet answered.
+    pub fn pending(&self) -> Option<&Query> {
+        self.pending.as_ref()
+    }
+
+    /// Answer the pending query (Alg. 1, lines 7–10) and resample. Generates the query first
+    /// if none is pending.
+    pub fn answer(&mut self, answer: Answer) {
+        let q = match self.pending.take() {
+            Some(q) => q,
+            None => self.generate(),
+        };
+        self.posterior.add(Comparison {
+            psi: q.psi,
+            answer,
+        });
+        self.asked.push(q);
+        self.resample();
+    }
+
+    /// Take back the last answer; the posterior and samples are recomputed, and the undone query
+    /// becomes the next one again (it is regenerated identically).
+    pub fn undo(&mut self) -> Option<(Query, Answer)> {
+        let c = self.posterior.pop()?;
+        let q = self.asked.pop()?;
+        self.pending = None;
+        self.resample();
+        Some((q, c.answer))
+    }
+
+    pub fn samples(&self) -> &Samples {
+        &self.samples
+    }
+
+    pub fn posterior(&self) -> &Posterior {
+        &self.posterior
+    }
+
+    /// The answered queries, in order, with their answers.
+    pub fn history(&self) -> impl Iterator<Item = (&Query, Answer)> {
+        self.asked
+            .iter()
+            .zip(self.posterior.comparisons().iter().map(|c| c.answer))
+    }
+
+    /// Number of answers given.
+    pub fn answers(&self) -> usize {
+        self.posterior.len()
+    }
+
+    pub fn timing(&self) -> Timing {
+        self.timing
+    }
+
+    pub fn config(&self) -> &EngineConfig {
+        &self.config
+    }
+
+    /// m (eq. 18) of the current samples against `w_true`.
+    pub fn alignment(&self, w_true: &Weights) -> f64 {
+        alignment(&self.samples.w, w_true)
+    }
+}

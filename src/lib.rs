@@ -1,0 +1,22 @@
+//! drivepref: learn how a person wants a car to drive from their answers to "A or B?".
+//!
+//! An implementation of Sadigh, Dragan, Sastry & Seshia, *Active Preference-Based Learning of
+//! Reward Functions*, RSS 2017. The library is the engine; the binary's faces (TUI, headless
+//! oracle, replay, experiments) drive [`elicit::Elicitation`].
+//!
+//! Layers, lowest first: [`world`] (dynamics, road, features), [`reward`] (posterior, sampler,
+//! metric), [`optim`] and [`plan`], [`query`] (synthesis and baselines), [`teacher`],
+//! [`elicit`] (the loop), [`oracle`] (a simulated user driving the loop), [`config`].
+
+pub mod config;
+pub mod elicit;
+pub mod input_error;
+pub mod optim;
+pub mod oracle;
+pub mod plan;
+pub mod query;
+pub mod reward;
+pub mod rng;
+pub mod stats;
+pub mod teacher;
+pub mod world;

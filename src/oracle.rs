@@ -1,0 +1,69 @@
+//! A simulated user driving the learning loop: the paper's simulation experiment, one run.
+
+use crate::elicit::Elicitation;
+use crate::reward::{Answer, Weights};
+use crate::rng::{Purpose, Stream};
+use crate::stats::{median, quantile};
+use crate::teacher::Teacher;
+use serde::Serialize;
+
+/// What happened at one query.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StepReport {
+    /// 1-based query number.
+    pub query: usize,
+    /// m (eq. 18) after this answer.
+    pub m: f64,
+    pub answer: Answer,
+    /// ψ of the query (clipped).
+    pub psi: Weights,
+    /// Milliseconds for this query: posterior sampling plus generation.
+    pub ms: f64,
+}
+
+/// The figures of a whole run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub method: String,
+    pub queries: usize,
+    /// m after the last answer.
+    pub m: f64,
+    pub median_ms: f64,
+    pub p95_ms: f64,
+}
+
+/// Ask `teacher` until `engine` holds `queries` answers, reporting each step.
+pub fn run(
+    engine: &mut Elicitation,
+    teacher: &Teacher,
+    w_true: &Weights,
+    queries: usize,
+    mut on_step: impl FnMut(&StepReport, &Elicitation),
+) -> Summary {
+    let mut times = Vec::with_capacity(queries);
+    let seed = engine.config().seed;
+    while engine.answers() < queries {
+        let k = engine.answers();
+        let query = engine.next_query().clone();
+        let ms = engine.timing().total_ms();
+        let mut rng = Stream::new(seed, Purpose::Teacher, k as u64);
+        let answer = teacher.answer(&engine.config().world, w_true, &query, &mut rng);
+        engine.answer(answer);
+        times.push(ms);
+        let report = StepReport {
+            query: k + 1,
+            m: engine.alignment(w_true),
+            answer,
+            psi: query.psi,
+            ms,
+        };
+        on_step(&report, engine);
+    }
+    Summary {
+        method: engine.config().method.name().to_string(),
+        queries: engine.answers(),
+        m: engine.alignment(w_true),
+        median_ms: median(&times),
+        p95_ms: quantile(&times, 0.95),
+    }
+}

@@ -1,0 +1,172 @@
+//! Query generation: the paper's active synthesis (Sec. IV) and its two baselines (Sec. VI).
+
+pub mod discrete;
+pub mod non_active;
+pub mod objective;
+pub mod synthesis;
+
+use crate::optim;
+use crate::reward::{Samples, UpdateRule, Weights};
+use crate::rng::Stream;
+use crate::world::{Bounds, Control, HORIZON, QUERY_DIM, QueryVars, Scenario, World};
+use serde::{Deserialize, Serialize};
+
+pub use discrete::NonSynthesis;
+pub use non_active::NonActive;
+pub use objective::volume_removal;
+pub use synthesis::ActiveSynthesis;
+
+/// A query: a scenario and two human control sequences, with its feature difference.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Query {
+    /// All 38 query variables, in [`QueryVars`] order.
+    pub vars: Vec<f64>,
+    /// ψ = Φ(A) − Φ(B), clipped to norm ≤ 1 (the φ of eq. 7 used by the update).
+    pub psi: Weights,
+    /// The volume-removal objective (eq. 9) of this query under the samples it was made for.
+    pub objective: f64,
+    /// The generator that made it.
+    pub generator: String,
+}
+
+impl Query {
+    /// Build from query variables (computing ψ).
+    pub fn new(world: &World, vars: &QueryVars<f64>, objective: f64, generator: &str) -> Self {
+        Query {
+            vars: vars.values.to_vec(),
+            psi: vars.psi(world),
+            objective,
+            generator: generator.to_string(),
+        }
+    }
+
+    /// The variables as a fixed-size value (None if the vector has the wrong length).
+    pub fn query_vars(&self) -> Option<QueryVars<f64>> {
+        let values: [f64; QUERY_DIM] = self.vars.as_slice().try_into().ok()?;
+        Some(QueryVars { values })
+    }
+
+    fn parts(&self) -> QueryVars<f64> {
+        self.query_vars().unwrap_or(QueryVars {
+            values: [0.0; QUERY_DIM],
+        })
+    }
+
+    /// The shared scenario τ.
+    pub fn scenario(&self) -> Scenario {
+        let v = self.parts();
+        Scenario {
+            human_start: v.human_start(),
+            other_start: v.other_start(),
+            other_controls: v.other_controls(),
+        }
+    }
+
+    /// The human controls of A.
+    pub fn controls_a(&self) -> [Control<f64>; HORIZON] {
+        self.parts().controls_a()
+    }
+
+    /// The human controls of B.
+    pub fn controls_b(&self) -> [Control<f64>; HORIZON] {
+        self.parts().controls_b()
+    }
+}
+
+/// What a generator may look at.
+pub struct Context<'a> {
+    pub world: &'a World,
+    pub bounds: &'a Bounds,
+    /// Samples of the current posterior.
+    pub samples: &'a Samples,
+    /// The update rule, which the objective shares.
+    pub rule: UpdateRule,
+    /// Answers so far (0: the posterior is the prior).
+    pub answers: usize,
+}
+
+/// A way of choosing the next query.
+pub trait QueryGenerator: Send {
+    /// The method's name, as given to `--method`.
+    fn name(&self) -> &'static str;
+    /// The next query, using only `rng` for randomness.
+    fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query;
+}
+
+/// The query-generation methods of the paper.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Active synthesis (Alg. 1).
+    Active,
+    /// Random scenario, A and B optimal for two posterior samples.
+    NonActive,
+    /// Best of a fixed random set of query pairs.
+    NonSynthesis,
+}
+
+impl Method {
+    pub const ALL: [Method; 3] = [Method::Active, Method::NonActive, Method::NonSynthesis];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Active => "active",
+            Method::NonActive => "non-active",
+            Method::NonSynthesis => "non-synthesis",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == s)
+    }
+}
+
+/// Settings of the query generators.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SynthesisConfig {
+    /// Extra random restarts of active synthesis beyond the original's single start.
+    pub restarts: usize,
+    /// L-BFGS settings of the 38-variable synthesis.
+    pub optimizer: optim::Settings,
+    /// L-BFGS settings of the 10-variable planner.
+    pub planner: optim::Settings,
+    /// Size of the non-synthesis baseline's fixed candidate set.
+    pub candidates: usize,
+}
+
+impl Default for SynthesisConfig {
+    fn default() -> Self {
+        SynthesisConfig {
+            restarts: 0,
+            optimizer: optim::Settings::default(),
+            planner: optim::Settings {
+                max_iters: 50,
+                ..optim::Settings::default()
+            },
+            candidates: 50,
+        }
+    }
+}
+
+/// The generator for `method`. `seed` fixes once-per-run draws (the discrete candidate set).
+pub fn make_generator(
+    method: Method,
+    cfg: &SynthesisConfig,
+    world: &World,
+    bounds: &Bounds,
+    seed: u64,
+) -> Box<dyn QueryGenerator> {
+    match method {
+        Method::Active => Box::new(ActiveSynthesis::new(*cfg)),
+        Method::NonActive => Box::new(NonActive::new(*cfg)),
+        Method::NonSynthesis => Box::new(NonSynthesis::new(cfg, world, bounds, seed)),
+    }
+}
+
+/// Every query variable drawn uniformly in its box (original `World.randomize()`).
+pub fn random_vars(bounds: &Bounds, rng: &mut Stream) -> QueryVars<f64> {
+    let (lo, hi) = QueryVars::bounds(bounds);
+    QueryVars {
+        values: std::array::from_fn(|i| rng.uniform_in(lo[i], hi[i])),
+    }
+}

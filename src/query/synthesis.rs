@@ -1,0 +1,179 @@
+//! Active query synthesis (Sec. IV, eq. 11): maximise the volume removed over all 38 query
+//! variables (x⁰, u_R, u_H^A, u_H^B) by bounded L-BFGS with exact gradients.
+
+use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars, volume_removal};
+use crate::optim::maximize_in_box;
+use crate::plan::plan;
+use crate::reward::{Samples, UpdateRule, Weights};
+use crate::rng::Stream;
+use crate::world::query_vars::{CONTROLS_A, CONTROLS_B};
+use crate::world::{Bounds, CONTROL_DIM, HORIZON, QUERY_DIM, QueryVars, Scenario, World, value};
+use nalgebra::{Const, U1};
+use num_dual::DualSVec64;
+
+type D = DualSVec64<QUERY_DIM>;
+
+/// ψ(q) and its Jacobian ∂ψ/∂q (5 × 38), exact by forward-mode dual numbers.
+pub fn psi_and_jacobian(world: &World, q: &[f64]) -> (Weights, [[f64; QUERY_DIM]; 5]) {
+    let vars = QueryVars::<D> {
+        values: std::array::from_fn(|i| D::from_re(q[i]).derivative(i)),
+    };
+    let psi = vars.psi(world);
+    let jac = psi.map(|p| {
+        let g = p.eps.unwrap_generic(Const::<QUERY_DIM>, U1);
+        std::array::from_fn(|i| g[i])
+    });
+    (psi.map(value), jac)
+}
+
+/// The synthesis objective (eq. 11) at q and its gradient in q: (∂obj/∂ψ)·(∂ψ/∂q).
+pub fn objective_and_gradient(
+    world: &World,
+    samples: &[Weights],
+    rule: UpdateRule,
+    q: &[f64],
+) -> (f64, Vec<f64>) {
+    let (psi, jac) = psi_and_jacobian(world, q);
+    let (v, g) = volume_removal(samples, rule, &psi);
+    let grad = (0..QUERY_DIM)
+        .map(|i| (0..5).map(|k| g[k] * jac[k][i]).sum())
+        .collect();
+    (v, grad)
+}
+
+/// A weight vector to start a trajectory from: a random posterior sample, or a standard normal
+/// draw before the first answer (original `World.gen`).
+pub fn start_weights(ctx: &Context<'_>, rng: &mut Stream) -> Weights {
+    if ctx.answers == 0 || ctx.samples.is_empty() {
+        std::array::from_fn(|_| rng.normal())
+    } else {
+        ctx.samples.w[rng.index(ctx.samples.len())]
+    }
+}
+
+/// The original initialisation: everything uniform in its box, then A and B each planned for its
+/// own plausible reward (steps 1–2 of `World.gen`).
+pub fn initial_query(ctx: &Context<'_>, cfg: &SynthesisConfig, rng: &mut Stream) -> QueryVars<f64> {
+    let mut vars = random_vars(ctx.bounds, rng);
+    let scenario = Scenario {
+        human_start: vars.human_start(),
+        other_start: vars.other_start(),
+        other_controls: vars.other_controls(),
+    };
+    for block in [CONTROLS_A, CONTROLS_B] {
+        let w = start_weights(ctx, rng);
+        let start = if block == CONTROLS_A { vars.controls_a() } else { vars.controls_b() };
+        let u = plan(ctx.world, ctx.bounds, &scenario, &w, &start, &cfg.planner);
+        for t in 0..HORIZON {
+            for c in 0..CONTROL_DIM {
+                vars.values[block + CONTROL_DIM * t + c] = u[t][c];
+            }
+        }
+    }
+    vars
+}
+
+/// The paper's method, with optional extra random restarts.
+pub struct ActiveSynthesis {
+    cfg: SynthesisConfig,
+}
+
+impl ActiveSynthesis {
+    pub fn new(cfg: SynthesisConfig) -> Self {
+        ActiveSynthesis { cfg }
+    }
+
+    /// Synthesise from one start; returns the optimised variables and objective.
+    pub fn synthesize_from(
+        &self,
+        world: &World,
+        bounds: &Bounds,
+        samples: &Samples,
+        rule: UpdateRule,
+        start: &QueryVars<f64>,
+    ) -> (QueryVars<f64>, f64) {
+        let (lo, hi) = QueryVars::bounds(bounds);
+        let f = |q: &[f64]| objective_and_gradient(world, &samples.w, rule, q);
+        let best = maximize_in_box(&f, &start.values, &lo, &hi, &self.cfg.optimizer);
+        let mut values = [0.0; QUERY_DIM];
+        values.copy_from_slice(&best.x);
+        (QueryVars { values }, best.value)
+    }
+}
+
+impl QueryGenerator for ActiveSynthesis {
+    fn name(&self) -> &'static str {
+        "active"
+    }
+
+    fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
+        let mut best: Option<(QueryVars<f64>, f64)> = None;
+        for _ in 0..=self.cfg.restarts {
+            let start = initial_query(ctx, &self.cfg, rng);
+            let (vars, v) = self.synthesize_from(ctx.world, ctx.bounds, ctx.samples, ctx.rule, &start);
+            if best.as_ref().is_none_or(|(_, b)| v > *b) {
+                best = Some((vars, v));
+            }
+        }
+        let (vars, v) = best.unwrap_or_else(|| (random_vars(ctx.bounds, rng), 0.0));
+        Query::new(ctx.world, &vars, v, self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Purpose;
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let world = World::default();
+        let bounds = Bounds::default();
+        let mut rng = Stream::new(11, Purpose::Run, 0);
+        for _ in 0..3 {
+            let q = random_vars(&bounds, &mut rng);
+            let (psi, jac) = psi_and_jacobian(&world, &q.values);
+            let direct = q.psi(&world);
+            assert!((0..5).all(|k| (psi[k] - direct[k]).abs() < 1e-12));
+            for i in 0..QUERY_DIM {
+                let h = 1e-6;
+                let mut p = q;
+                p.values[i] += h;
+                let mut m = q;
+                m.values[i] -= h;
+                let (pp, pm) = (p.psi(&world), m.psi(&world));
+                for k in 0..5 {
+                    let fd = (pp[k] - pm[k]) / (2.0 * h);
+                    assert!(
+                        (jac[k][i] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "∂ψ{k}/∂q{i}: {} vs {fd}",
+                        jac[k][i]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn objective_gradient_matches_finite_differences() {
+        let world = World::default();
+        let bounds = Bounds::default();
+        let mut rng = Stream::new(12, Purpose::Run, 0);
+        let samples: Vec<Weights> = (0..300)
+            .map(|_| std::array::from_fn(|_| 0.4 * rng.normal()))
+            .collect();
+        let q = random_vars(&bounds, &mut rng);
+        let (_, g) = objective_and_gradient(&world, &samples, UpdateRule::Logistic, &q.values);
+        for i in 0..QUERY_DIM {
+            let h = 1e-6;
+            let mut p = q.values;
+            p[i] += h;
+            let mut m = q.values;
+            m[i] -= h;
+            let fd = (objective_and_gradient(&world, &samples, UpdateRule::Logistic, &p).0
+                - objective_and_gradient(&world, &samples, UpdateRule::Logistic, &m).0)
+                / (2.0 * h);
+            assert!((g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "{i}: {} vs {fd}", g[i]);
+        }
+    }
+}
