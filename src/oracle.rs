@@ -19,6 +19,8 @@ pub struct StepReport {
     pub psi: Weights,
     /// Milliseconds for this query: posterior sampling plus generation.
     pub ms: f64,
+    /// The generator's objective value (volume removal, eq. 9) for this query.
+    pub objective: f64,
 }
 
 /// The figures of a whole run.
@@ -56,6 +58,7 @@ pub fn run(
             answer,
             psi: query.psi,
             ms,
+            objective: query.objective,
         };
         on_step(&report, engine);
     }

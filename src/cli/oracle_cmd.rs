@@ -52,7 +52,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
                     out,
                     "{}",
                     json!({"query": step.query, "m": step.m, "answer": step.answer.letter(),
-                           "psi": step.psi, "ms": step.ms})
+                           "psi": step.psi, "ms": step.ms, "objective": step.objective})
                 )
             } else {
                 writeln!(

@@ -1,0 +1,152 @@
+//! The `drivepref oracle` command line, run as a user runs it.
+
+mod common;
+use common::*;
+
+/// Drop the timing fields of an oracle's text output.
+fn without_timings(s: &str) -> String {
+    s.lines()
+        .map(|l| {
+            l.split_whitespace()
+                .filter(|w| !w.contains("ms="))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn prints_one_line_per_query_and_the_final_line() {
+    let o = run(&["oracle", "--queries", "6", "--seed", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 7, "{out}");
+    for (k, l) in lines[..6].iter().enumerate() {
+        assert!(l.starts_with(&format!("query {:>3}  m=", k + 1)), "{l}");
+        assert!(l.contains("answer=A") || l.contains("answer=B"), "{l}");
+    }
+    let last = lines[6];
+    let fields: Vec<&str> = last.split(' ').collect();
+    assert_eq!(fields[0], "final:");
+    assert_eq!(fields[1], "method=active");
+    assert_eq!(fields[2], "queries=6");
+    for (f, key) in fields[3..].iter().zip(["m=", "median_ms=", "p95_ms="]) {
+        let v = f.strip_prefix(key).expect(key);
+        assert!(v.parse::<f64>().is_ok(), "{last}");
+    }
+    assert_eq!(fields.len(), 6, "{last}");
+}
+
+#[test]
+fn same_seed_same_output_other_seed_other_output() {
+    let args = ["oracle", "--queries", "8", "--seed", "11", "--method", "non-active"];
+    let a = without_timings(&stdout(&run(&args)));
+    let b = without_timings(&stdout(&run(&args)));
+    assert_eq!(a, b);
+    let c = without_timings(&stdout(&run(&[
+        "oracle", "--queries", "8", "--seed", "12", "--method", "non-active",
+    ])));
+    assert_ne!(a, c);
+}
+
+#[test]
+fn json_lines_with_a_summary() {
+    let o = run(&[
+        "oracle", "--queries", "4", "--json", "--method", "non-synthesis", "--teacher", "flip:0.2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json line"))
+        .collect();
+    assert_eq!(rows.len(), 5);
+    for (k, r) in rows[..4].iter().enumerate() {
+        assert_eq!(r["query"], k + 1);
+        assert!(r["m"].is_f64() && r["ms"].is_f64());
+        assert!(r["answer"] == "A" || r["answer"] == "B");
+        assert_eq!(r["psi"].as_array().map(Vec::len), Some(5));
+    }
+    let s = &rows[4]["summary"];
+    assert_eq!(s["method"], "non-synthesis");
+    assert_eq!(s["queries"], 4);
+    assert!(s["m"].is_f64() && s["median_ms"].is_f64() && s["p95_ms"].is_f64());
+}
+
+fn assert_input_error(o: &std::process::Output, parts: &[&str]) {
+    assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
+    let err = stderr(o);
+    assert_eq!(err.trim().lines().count(), 1, "one message: {err}");
+    for p in parts {
+        assert!(err.contains(p), "`{p}` in: {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(stdout(o).is_empty(), "no output on bad input");
+}
+
+#[test]
+fn config_with_an_unknown_key() {
+    let path = config_with("thin = 10", "thin = 10\nthinning = 4");
+    let line = line_of(&path, "thinning");
+    let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
+    assert_input_error(
+        &o,
+        &[path.to_str().expect("utf-8"), &format!(":{line}:"), "posterior.thinning"],
+    );
+}
+
+#[test]
+fn config_with_a_wrong_type() {
+    let path = config_with("dt = 0.2", "dt = \"fast\"");
+    let line = line_of(&path, "dt = ");
+    let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
+    assert_input_error(&o, &[path.to_str().expect("utf-8"), &format!(":{line}:"), "world.dt"]);
+}
+
+#[test]
+fn config_with_a_negative_sample_count() {
+    let path = config_with("samples = 2000", "samples = -5");
+    let line = line_of(&path, "samples = -5");
+    let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
+    assert_input_error(
+        &o,
+        &[path.to_str().expect("utf-8"), &format!(":{line}:"), "posterior.samples"],
+    );
+}
+
+#[test]
+fn config_with_an_out_of_range_value() {
+    let path = config_with("thin = 10", "thin = 0");
+    let line = line_of(&path, "thin = 0");
+    let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
+    assert_input_error(&o, &[&format!(":{line}:"), "posterior.thin", "≥ 1"]);
+}
+
+#[test]
+fn missing_config_file() {
+    let o = run(&["oracle", "--config", "/nonexistent/drivepref.toml"]);
+    assert_input_error(&o, &["/nonexistent/drivepref.toml", "cannot read"]);
+}
+
+#[test]
+fn malformed_w_true_and_teacher() {
+    for (flag, value, says) in [
+        ("--w-true", "1,2,3", "expected 5"),
+        ("--w-true", "0,0,x,0,1", "`x` is not a number"),
+        ("--w-true", "0,0,0,0,0", "all be zero"),
+        ("--teacher", "flip:1.5", "outside [0, 1]"),
+        ("--teacher", "grumpy", "unknown teacher"),
+        ("--teacher", "boltzmann:", "not a number"),
+        ("--method", "passive", "unknown method"),
+    ] {
+        let o = run(&["oracle", flag, value]);
+        assert_input_error(&o, &["command line", flag, says]);
+    }
+}
+
+#[test]
+fn negative_w_true_is_a_value_not_a_flag() {
+    let o = run(&["oracle", "--queries", "2", "--w-true", "-1,0,0,1,0"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
