@@ -1,1 +1,103 @@
-fn main() {}
+//! Engine benchmarks: one query (posterior sampling + active synthesis) after 0 and after 200
+//! answers, the sampler alone, synthesis alone, and the planner. Run with `cargo bench`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use drivepref::config::PAPER_W_TRUE;
+use drivepref::elicit::{Elicitation, EngineConfig};
+use drivepref::oracle;
+use drivepref::plan::plan;
+use drivepref::query::{ActiveSynthesis, Context, QueryGenerator, random_vars};
+use drivepref::reward::{AdaptiveMetropolis, Posterior};
+use drivepref::rng::{Purpose, Stream};
+use drivepref::teacher::Teacher;
+use drivepref::world::Scenario;
+use std::hint::black_box;
+
+/// A posterior holding `n` answers of the ideal teacher to active queries.
+fn posterior_after(n: usize) -> Posterior {
+    let mut e = Elicitation::new(EngineConfig::default());
+    oracle::run(&mut e, &Teacher::Ideal, &PAPER_W_TRUE, n, |_, _| {});
+    e.posterior().clone()
+}
+
+fn benches(c: &mut Criterion) {
+    let cfg = EngineConfig::default();
+    let sampler = AdaptiveMetropolis::new(cfg.sampler);
+    for answers in [0usize, 50, 200] {
+        let posterior = posterior_after(answers);
+        let mut k = 0u64;
+        c.bench_function(
+            &format!("sampler/{answers}-answers (21k steps, M=2000)"),
+            |b| {
+                b.iter(|| {
+                    k += 1;
+                    black_box(sampler.sample(&posterior, &mut Stream::new(1, Purpose::Sampler, k)))
+                })
+            },
+        );
+        if answers == 50 {
+            continue;
+        }
+        let mut synthesis = ActiveSynthesis::new(cfg.synthesis);
+        let samples = sampler.sample(&posterior, &mut Stream::new(1, Purpose::Sampler, 0));
+        let ctx = Context {
+            world: &cfg.world,
+            bounds: &cfg.bounds,
+            samples: &samples,
+            rule: cfg.rule,
+            answers,
+        };
+        let mut k = 0u64;
+        c.bench_function(&format!("synthesis/{answers}-answers"), |b| {
+            b.iter(|| {
+                k += 1;
+                black_box(synthesis.generate(&ctx, &mut Stream::new(1, Purpose::Query, k)))
+            })
+        });
+        let mut k = 0u64;
+        c.bench_function(
+            &format!("query/{answers}-answers (sample + synthesize)"),
+            |b| {
+                b.iter(|| {
+                    k += 1;
+                    let s = sampler.sample(&posterior, &mut Stream::new(2, Purpose::Sampler, k));
+                    let ctx = Context {
+                        world: &cfg.world,
+                        bounds: &cfg.bounds,
+                        samples: &s,
+                        rule: cfg.rule,
+                        answers,
+                    };
+                    black_box(synthesis.generate(&ctx, &mut Stream::new(2, Purpose::Query, k)))
+                })
+            },
+        );
+    }
+    let mut rng = Stream::new(3, Purpose::Run, 0);
+    let v = random_vars(&cfg.bounds, &mut rng);
+    let scenario = Scenario {
+        human_start: v.human_start(),
+        other_start: v.other_start(),
+        other_controls: v.other_controls(),
+    };
+    let start = v.controls_a();
+    c.bench_function("planner (10 controls, one w)", |b| {
+        b.iter(|| {
+            black_box(plan(
+                &cfg.world,
+                &cfg.bounds,
+                &scenario,
+                &PAPER_W_TRUE,
+                &start,
+                &cfg.synthesis.planner,
+            ))
+        })
+    });
+}
+
+criterion_group! {
+    name = engine;
+    config = Criterion::default().sample_size(30);
+    targets = benches
+}
+criterion_main!(engine);

@@ -251,14 +251,21 @@ impl Config {
         let w = &self.world;
         positive("world", "dt", w.dt)?;
         if !(w.friction.is_finite() && w.friction >= 0.0) {
-            return Err(err("world", "friction", format!("must be ≥ 0, got {}", w.friction)));
+            return Err(err(
+                "world",
+                "friction",
+                format!("must be ≥ 0, got {}", w.friction),
+            ));
         }
         let p = &self.posterior;
         let rule = UpdateRule::parse(&p.update).ok_or_else(|| {
             err(
                 "posterior",
                 "update",
-                format!("unknown update `{}`: expected hinge (eq. 14) or logistic (eq. 8)", p.update),
+                format!(
+                    "unknown update `{}`: expected hinge (eq. 14) or logistic (eq. 8)",
+                    p.update
+                ),
             )
         })?;
         at_least_one("posterior", "samples", p.samples as u64)?;
@@ -270,20 +277,35 @@ impl Config {
         at_least_one("synthesis", "planner_max_iters", s.planner_max_iters)?;
         at_least_one("synthesis", "candidates", s.candidates as u64)?;
         if s.restarts > 1000 {
-            return Err(err("synthesis", "restarts", format!("must be ≤ 1000, got {}", s.restarts)));
+            return Err(err(
+                "synthesis",
+                "restarts",
+                format!("must be ≤ 1000, got {}", s.restarts),
+            ));
         }
         if !(s.tol_grad.is_finite() && s.tol_grad >= 0.0) {
-            return Err(err("synthesis", "tol_grad", format!("must be ≥ 0, got {}", s.tol_grad)));
+            return Err(err(
+                "synthesis",
+                "tol_grad",
+                format!("must be ≥ 0, got {}", s.tol_grad),
+            ));
         }
         if !(s.tol_cost.is_finite() && s.tol_cost >= 0.0) {
-            return Err(err("synthesis", "tol_cost", format!("must be ≥ 0, got {}", s.tol_cost)));
+            return Err(err(
+                "synthesis",
+                "tol_cost",
+                format!("must be ≥ 0, got {}", s.tol_cost),
+            ));
         }
         let o = &self.oracle;
         let method = Method::parse(&o.method).ok_or_else(|| {
             err(
                 "oracle",
                 "method",
-                format!("unknown method `{}`: expected active, non-active or non-synthesis", o.method),
+                format!(
+                    "unknown method `{}`: expected active, non-active or non-synthesis",
+                    o.method
+                ),
             )
         })?;
         let teacher = Teacher::parse(&o.teacher).map_err(|m| err("oracle", "teacher", m))?;
@@ -292,7 +314,11 @@ impl Config {
         let t = &self.tui;
         at_least_one("tui", "queries", t.queries as u64)?;
         let plot = PlotStyle::parse(&t.plot).ok_or_else(|| {
-            err("tui", "plot", format!("unknown plot `{}`: expected ascii or braille", t.plot))
+            err(
+                "tui",
+                "plot",
+                format!("unknown plot `{}`: expected ascii or braille", t.plot),
+            )
         })?;
         let optimizer = optim::Settings {
             max_iters: s.max_iters,
@@ -363,7 +389,10 @@ mod tests {
             let l = line.trim();
             if l.contains('=') && !l.starts_with('#') {
                 let prev = text.lines().nth(i.wrapping_sub(1)).unwrap_or("");
-                assert!(l.contains('#') || prev.trim().starts_with('#'), "undocumented: {l}");
+                assert!(
+                    l.contains('#') || prev.trim().starts_with('#'),
+                    "undocumented: {l}"
+                );
             }
         }
     }
@@ -372,11 +401,26 @@ mod tests {
     fn errors_name_line_and_key() {
         let (_, text) = shipped();
         let cases = [
-            (text.replace("thin = 10", "thin = 10\nthinn = 3"), "posterior.thinn"),
-            (text.replace("samples = 2000", "samples = \"many\""), "posterior.samples"),
-            (text.replace("samples = 2000", "samples = -5"), "posterior.samples"),
-            (text.replace("samples = 2000", "samples = 0"), "posterior.samples"),
-            (text.replace("method = \"active\"", "method = \"passive\""), "oracle.method"),
+            (
+                text.replace("thin = 10", "thin = 10\nthinn = 3"),
+                "posterior.thinn",
+            ),
+            (
+                text.replace("samples = 2000", "samples = \"many\""),
+                "posterior.samples",
+            ),
+            (
+                text.replace("samples = 2000", "samples = -5"),
+                "posterior.samples",
+            ),
+            (
+                text.replace("samples = 2000", "samples = 0"),
+                "posterior.samples",
+            ),
+            (
+                text.replace("method = \"active\"", "method = \"passive\""),
+                "oracle.method",
+            ),
         ];
         for (bad, key) in cases {
             let result = toml::from_str::<Config>(&bad)
@@ -385,7 +429,13 @@ mod tests {
             let e = result.expect_err(key);
             assert_eq!(e.key.as_deref(), Some(key), "{e}");
             let line = e.line.expect("line");
-            assert!(bad.lines().nth(line - 1).unwrap_or("").contains(key.rsplit('.').next().unwrap_or("")), "{e}");
+            assert!(
+                bad.lines()
+                    .nth(line - 1)
+                    .unwrap_or("")
+                    .contains(key.rsplit('.').next().unwrap_or("")),
+                "{e}"
+            );
         }
     }
 

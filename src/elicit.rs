@@ -3,8 +3,8 @@
 
 use crate::query::{Context, Method, Query, QueryGenerator, SynthesisConfig, make_generator};
 use crate::reward::{
-    AdaptiveMetropolis, Answer, Comparison, Posterior, SamplerConfig, Samples, UpdateRule,
-    Weights, alignment,
+    AdaptiveMetropolis, Answer, Comparison, Posterior, SamplerConfig, Samples, UpdateRule, Weights,
+    alignment,
 };
 use crate::rng::{Purpose, Stream};
 use crate::world::{Bounds, World};
@@ -114,7 +114,11 @@ impl Elicitation {
     /// seed and the number of answers.
     fn resample(&mut self) {
         let t = Instant::now();
-        let mut rng = Stream::new(self.config.seed, Purpose::Sampler, self.posterior.len() as u64);
+        let mut rng = Stream::new(
+            self.config.seed,
+            Purpose::Sampler,
+            self.posterior.len() as u64,
+        );
         self.samples = self.sampler.sample(&self.posterior, &mut rng);
         self.timing.sample_ms = t.elapsed().as_secs_f64() * 1e3;
     }
@@ -128,7 +132,11 @@ impl Elicitation {
             rule: self.config.rule,
             answers: self.posterior.len(),
         };
-        let mut rng = Stream::new(self.config.seed, Purpose::Query, self.posterior.len() as u64);
+        let mut rng = Stream::new(
+            self.config.seed,
+            Purpose::Query,
+            self.posterior.len() as u64,
+        );
         let q = self.generator.generate(&ctx, &mut rng);
         self.timing.generate_ms = t.elapsed().as_secs_f64() * 1e3;
         q
@@ -156,10 +164,7 @@ impl Elicitation {
             Some(q) => q,
             None => self.generate(),
         };
-        self.posterior.add(Comparison {
-            psi: q.psi,
-            answer,
-        });
+        self.posterior.add(Comparison { psi: q.psi, answer });
         self.asked.push(q);
         self.resample();
     }

@@ -74,7 +74,11 @@ impl std::error::Error for InputError {}
 /// 1-based line of a byte offset.
 pub fn line_of_offset(text: &str, offset: usize) -> usize {
     let end = offset.min(text.len());
-    text.as_bytes()[..end].iter().filter(|b| **b == b'\n').count() + 1
+    text.as_bytes()[..end]
+        .iter()
+        .filter(|b| **b == b'\n')
+        .count()
+        + 1
 }
 
 /// The dotted key (`section.key`) defined on a 1-based line of a TOML text, if any.
@@ -143,6 +147,9 @@ mod tests {
     fn display() {
         let e = InputError::new("c.toml", "bad").at_line(3).with_key("a.b");
         assert_eq!(e.to_string(), "c.toml:3: a.b: bad");
-        assert_eq!(InputError::flag("--seed", "x").to_string(), "command line: --seed: x");
+        assert_eq!(
+            InputError::flag("--seed", "x").to_string(),
+            "command line: --seed: x"
+        );
     }
 }

@@ -8,6 +8,9 @@
 //! metric), [`optim`] and [`plan`], [`query`] (synthesis and baselines), [`teacher`],
 //! [`elicit`] (the loop), [`oracle`] (a simulated user driving the loop), [`config`].
 
+// Index loops over small fixed-size arrays read like the equations they implement.
+#![allow(clippy::needless_range_loop)]
+
 pub mod config;
 pub mod elicit;
 pub mod input_error;

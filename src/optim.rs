@@ -81,7 +81,11 @@ impl<F: Fn(&[f64]) -> (f64, Vec<f64>)> BoxProblem<'_, F> {
         let q = self.to_box(z);
         let (value, grad_q) = (self.f)(&q);
         memo.evaluations += 1;
-        let value = if value.is_finite() { value } else { f64::NEG_INFINITY };
+        let value = if value.is_finite() {
+            value
+        } else {
+            f64::NEG_INFINITY
+        };
         let grad_z: Vec<f64> = grad_q
             .iter()
             .zip(z.iter().zip(&self.half))
@@ -138,7 +142,8 @@ where
         .with_tolerance_grad(s.tol_grad.max(0.0))
         .and_then(|l| l.with_tolerance_cost(s.tol_cost.max(0.0)));
     if let Ok(solver) = solver {
-        let executor = Executor::new(&problem, solver).configure(|st| st.param(z0).max_iters(s.max_iters));
+        let executor =
+            Executor::new(&problem, solver).configure(|st| st.param(z0).max_iters(s.max_iters));
         // A line-search failure is not fatal: the memo holds the best point.
         let _ = executor.run();
     }
@@ -178,7 +183,13 @@ mod tests {
             let v = -(q[0] - 0.3).powi(2) - (q[1] - 5.0).powi(2);
             (v, vec![-2.0 * (q[0] - 0.3), -2.0 * (q[1] - 5.0)])
         };
-        let m = maximize_in_box(&f, &[-0.9, 0.0], &[-1.0, -1.0], &[1.0, 1.0], &Settings::default());
+        let m = maximize_in_box(
+            &f,
+            &[-0.9, 0.0],
+            &[-1.0, -1.0],
+            &[1.0, 1.0],
+            &Settings::default(),
+        );
         assert!((m.x[0] - 0.3).abs() < 1e-4, "{:?}", m.x);
         assert!((m.x[1] - 1.0).abs() < 1e-4, "{:?}", m.x);
         assert!(m.evaluations > 1);

@@ -32,15 +32,26 @@ pub fn reward_and_gradient(
     });
     let phi = world.trajectory_features(&start, &u, &other);
     let r = reward(w, &phi);
-    (value(r), r.eps.unwrap_generic(Const::<N>, U1).as_slice().to_vec())
+    (
+        value(r),
+        r.eps.unwrap_generic(Const::<N>, U1).as_slice().to_vec(),
+    )
 }
 
 /// w·Φ in f64.
-pub fn reward_of(world: &World, scenario: &Scenario, w: &Weights, u: &[Control<f64>; HORIZON]) -> f64 {
+pub fn reward_of(
+    world: &World,
+    scenario: &Scenario,
+    w: &Weights,
+    u: &[Control<f64>; HORIZON],
+) -> f64 {
     let other = world
         .dynamics
         .rollout(&scenario.other_start, &scenario.other_controls);
-    reward(w, &world.trajectory_features(&scenario.human_start, u, &other))
+    reward(
+        w,
+        &world.trajectory_features(&scenario.human_start, u, &other),
+    )
 }
 
 /// The controls maximising w·Φ in `scenario`, by bounded L-BFGS from `start`.
@@ -69,7 +80,13 @@ mod tests {
         Scenario {
             human_start: [0.02, 0.0, FRAC_PI_2 + 0.1, 0.5],
             other_start: [0.1, 0.2, FRAC_PI_2, 0.4],
-            other_controls: [[0.3, -0.2], [0.1, 0.5], [-0.4, 0.0], [0.0, 1.0], [0.2, -1.0]],
+            other_controls: [
+                [0.3, -0.2],
+                [0.1, 0.5],
+                [-0.4, 0.0],
+                [0.0, 1.0],
+                [0.2, -1.0],
+            ],
         }
     }
 
@@ -92,7 +109,11 @@ mod tests {
             let fd = (reward_of(&world, &scenario(), &w, &flat(&p))
                 - reward_of(&world, &scenario(), &w, &flat(&m)))
                 / (2.0 * h);
-            assert!((g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "{i}: {} vs {fd}", g[i]);
+            assert!(
+                (g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                "{i}: {} vs {fd}",
+                g[i]
+            );
         }
     }
 
@@ -102,11 +123,27 @@ mod tests {
         let bounds = Bounds::default();
         let w = [-0.1, 0.16, -0.11, 0.87, -0.44];
         let start = [[1.5, -0.5]; HORIZON];
-        let u = plan(&world, &bounds, &scenario(), &w, &start, &optim::Settings::default());
-        assert!(reward_of(&world, &scenario(), &w, &u) > reward_of(&world, &scenario(), &w, &start));
+        let u = plan(
+            &world,
+            &bounds,
+            &scenario(),
+            &w,
+            &start,
+            &optim::Settings::default(),
+        );
+        assert!(
+            reward_of(&world, &scenario(), &w, &u) > reward_of(&world, &scenario(), &w, &start)
+        );
         assert!(u.iter().all(|c| c[0].abs() <= 2.0 && c[1].abs() <= 1.0));
         // A reward for speed only accelerates to the top of the box.
-        let fast = plan(&world, &bounds, &scenario(), &[0.0, 0.0, -1.0, 0.0, 0.0], &start, &optim::Settings::default());
+        let fast = plan(
+            &world,
+            &bounds,
+            &scenario(),
+            &[0.0, 0.0, -1.0, 0.0, 0.0],
+            &start,
+            &optim::Settings::default(),
+        );
         assert!(fast.iter().all(|c| c[1] > 0.99), "{fast:?}");
     }
 }

@@ -121,7 +121,9 @@ mod tests {
 
     #[test]
     fn streams_are_reproducible_and_independent() {
-        let a: Vec<f64> = (0..4).map(|_| Stream::new(7, Purpose::Query, 3).uniform()).collect();
+        let a: Vec<f64> = (0..4)
+            .map(|_| Stream::new(7, Purpose::Query, 3).uniform())
+            .collect();
         assert!(a.windows(2).all(|p| p[0] == p[1]));
         let mut x = Stream::new(7, Purpose::Query, 3);
         let mut y = Stream::new(7, Purpose::Query, 4);

@@ -57,7 +57,13 @@ impl Teacher {
     }
 
     /// The teacher's answer to `query`.
-    pub fn answer(&self, world: &World, w_true: &Weights, query: &Query, rng: &mut Stream) -> Answer {
+    pub fn answer(
+        &self,
+        world: &World,
+        w_true: &Weights,
+        query: &Query,
+        rng: &mut Stream,
+    ) -> Answer {
         let ideal = if dot(w_true, &query.psi) >= 0.0 {
             Answer::A
         } else {
@@ -114,7 +120,15 @@ mod tests {
         assert_eq!(Teacher::parse("ideal"), Ok(Teacher::Ideal));
         assert_eq!(Teacher::parse("flip:0.1"), Ok(Teacher::Flip(0.1)));
         assert_eq!(Teacher::parse("boltzmann:20"), Ok(Teacher::Boltzmann(20.0)));
-        for bad in ["", "flip", "flip:2", "flip:x", "boltzmann:-1", "ideal:3", "oracle"] {
+        for bad in [
+            "",
+            "flip",
+            "flip:2",
+            "flip:x",
+            "boltzmann:-1",
+            "ideal:3",
+            "oracle",
+        ] {
             assert!(Teacher::parse(bad).is_err(), "{bad}");
         }
     }
@@ -131,9 +145,14 @@ mod tests {
         let w = [0.0, 0.0, 0.0, 1.0, 0.0];
         let t = Teacher::Flip(0.25);
         let flips = (0..4000)
-            .filter(|k| t.answer(&world, &w, &q, &mut Stream::new(1, Purpose::Teacher, *k)) == Answer::B)
+            .filter(|k| {
+                t.answer(&world, &w, &q, &mut Stream::new(1, Purpose::Teacher, *k)) == Answer::B
+            })
             .count();
         assert!((flips as f64 / 4000.0 - 0.25).abs() < 0.03, "{flips}");
-        assert_eq!(Teacher::Ideal.answer(&world, &w, &q, &mut Stream::new(1, Purpose::Teacher, 0)), Answer::A);
+        assert_eq!(
+            Teacher::Ideal.answer(&world, &w, &q, &mut Stream::new(1, Purpose::Teacher, 0)),
+            Answer::A
+        );
     }
 }

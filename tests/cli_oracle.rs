@@ -41,12 +41,26 @@ fn prints_one_line_per_query_and_the_final_line() {
 
 #[test]
 fn same_seed_same_output_other_seed_other_output() {
-    let args = ["oracle", "--queries", "8", "--seed", "11", "--method", "non-active"];
+    let args = [
+        "oracle",
+        "--queries",
+        "8",
+        "--seed",
+        "11",
+        "--method",
+        "non-active",
+    ];
     let a = without_timings(&stdout(&run(&args)));
     let b = without_timings(&stdout(&run(&args)));
     assert_eq!(a, b);
     let c = without_timings(&stdout(&run(&[
-        "oracle", "--queries", "8", "--seed", "12", "--method", "non-active",
+        "oracle",
+        "--queries",
+        "8",
+        "--seed",
+        "12",
+        "--method",
+        "non-active",
     ])));
     assert_ne!(a, c);
 }
@@ -54,7 +68,14 @@ fn same_seed_same_output_other_seed_other_output() {
 #[test]
 fn json_lines_with_a_summary() {
     let o = run(&[
-        "oracle", "--queries", "4", "--json", "--method", "non-synthesis", "--teacher", "flip:0.2",
+        "oracle",
+        "--queries",
+        "4",
+        "--json",
+        "--method",
+        "non-synthesis",
+        "--teacher",
+        "flip:0.2",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let rows: Vec<serde_json::Value> = stdout(&o)
@@ -92,7 +113,11 @@ fn config_with_an_unknown_key() {
     let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
     assert_input_error(
         &o,
-        &[path.to_str().expect("utf-8"), &format!(":{line}:"), "posterior.thinning"],
+        &[
+            path.to_str().expect("utf-8"),
+            &format!(":{line}:"),
+            "posterior.thinning",
+        ],
     );
 }
 
@@ -101,7 +126,14 @@ fn config_with_a_wrong_type() {
     let path = config_with("dt = 0.2", "dt = \"fast\"");
     let line = line_of(&path, "dt = ");
     let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
-    assert_input_error(&o, &[path.to_str().expect("utf-8"), &format!(":{line}:"), "world.dt"]);
+    assert_input_error(
+        &o,
+        &[
+            path.to_str().expect("utf-8"),
+            &format!(":{line}:"),
+            "world.dt",
+        ],
+    );
 }
 
 #[test]
@@ -111,7 +143,11 @@ fn config_with_a_negative_sample_count() {
     let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
     assert_input_error(
         &o,
-        &[path.to_str().expect("utf-8"), &format!(":{line}:"), "posterior.samples"],
+        &[
+            path.to_str().expect("utf-8"),
+            &format!(":{line}:"),
+            "posterior.samples",
+        ],
     );
 }
 

@@ -25,5 +25,8 @@ fn active_beats_non_active_as_in_the_paper() {
     let (a, n) = (mean(&active), mean(&non_active));
     eprintln!("active {active:?} mean {a:.4}; non-active {non_active:?} mean {n:.4}");
     assert!(a >= 0.85, "active mean m {a:.4} < 0.85: {active:?}");
-    assert!(a - n >= 0.10, "active {a:.4} vs non-active {n:.4}: gap < 0.10");
+    assert!(
+        a - n >= 0.10,
+        "active {a:.4} vs non-active {n:.4}: gap < 0.10"
+    );
 }

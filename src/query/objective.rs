@@ -64,6 +64,9 @@ mod tests {
     #[test]
     fn identical_trajectories_remove_nothing() {
         let samples = [[0.5, 0.2, 0.0, 0.0, 0.0]];
-        assert_eq!(volume_removal(&samples, UpdateRule::Hinge, &[0.0; 5]).0, 0.0);
+        assert_eq!(
+            volume_removal(&samples, UpdateRule::Hinge, &[0.0; 5]).0,
+            0.0
+        );
     }
 }

@@ -62,7 +62,11 @@ pub fn initial_query(ctx: &Context<'_>, cfg: &SynthesisConfig, rng: &mut Stream)
     };
     for block in [CONTROLS_A, CONTROLS_B] {
         let w = start_weights(ctx, rng);
-        let start = if block == CONTROLS_A { vars.controls_a() } else { vars.controls_b() };
+        let start = if block == CONTROLS_A {
+            vars.controls_a()
+        } else {
+            vars.controls_b()
+        };
         let u = plan(ctx.world, ctx.bounds, &scenario, &w, &start, &cfg.planner);
         for t in 0..HORIZON {
             for c in 0..CONTROL_DIM {
@@ -110,7 +114,8 @@ impl QueryGenerator for ActiveSynthesis {
         let mut best: Option<(QueryVars<f64>, f64)> = None;
         for _ in 0..=self.cfg.restarts {
             let start = initial_query(ctx, &self.cfg, rng);
-            let (vars, v) = self.synthesize_from(ctx.world, ctx.bounds, ctx.samples, ctx.rule, &start);
+            let (vars, v) =
+                self.synthesize_from(ctx.world, ctx.bounds, ctx.samples, ctx.rule, &start);
             if best.as_ref().is_none_or(|(_, b)| v > *b) {
                 best = Some((vars, v));
             }
@@ -173,7 +178,11 @@ mod tests {
             let fd = (objective_and_gradient(&world, &samples, UpdateRule::Logistic, &p).0
                 - objective_and_gradient(&world, &samples, UpdateRule::Logistic, &m).0)
                 / (2.0 * h);
-            assert!((g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "{i}: {} vs {fd}", g[i]);
+            assert!(
+                (g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                "{i}: {} vs {fd}",
+                g[i]
+            );
         }
     }
 }

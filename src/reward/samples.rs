@@ -1,6 +1,6 @@
 //! A set of posterior samples w_1..w_M (eq. 12) and summaries of it.
 
-use super::{Weights, W_DIM};
+use super::{W_DIM, Weights};
 
 /// Posterior samples, with the sampler's acceptance rate.
 #[derive(Clone, Debug, PartialEq)]

@@ -34,19 +34,10 @@ pub fn lift<T: Scalar>(x: f64) -> T {
 }
 
 /// The world: car dynamics and road. Both cars obey the same dynamics.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct World {
     pub dynamics: Dynamics,
     pub road: Road,
-}
-
-impl Default for World {
-    fn default() -> Self {
-        World {
-            dynamics: Dynamics::default(),
-            road: Road::default(),
-        }
-    }
 }
 
 impl World {

@@ -21,7 +21,11 @@ impl Scenario {
     }
 
     /// The human car's trajectory under `controls`.
-    pub fn human_trajectory(&self, world: &World, controls: &[Control<f64>; HORIZON]) -> Trajectory {
+    pub fn human_trajectory(
+        &self,
+        world: &World,
+        controls: &[Control<f64>; HORIZON],
+    ) -> Trajectory {
         Trajectory::rollout(world, &self.human_start, controls)
     }
 }

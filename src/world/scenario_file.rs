@@ -92,11 +92,19 @@ pub fn parse_scenario(source: &str, text: &str) -> Result<NamedScenario, InputEr
             ("speed", car.speed),
         ] {
             if !v.is_finite() {
-                return Err(err(section, key, format!("must be a finite number, got {v}")));
+                return Err(err(
+                    section,
+                    key,
+                    format!("must be a finite number, got {v}"),
+                ));
             }
         }
         if car.speed < 0.0 {
-            return Err(err(section, "speed", format!("must be ≥ 0, got {}", car.speed)));
+            return Err(err(
+                section,
+                "speed",
+                format!("must be ≥ 0, got {}", car.speed),
+            ));
         }
     }
     if file.other.controls.len() != HORIZON {
@@ -147,16 +155,46 @@ pub fn parse_scenario(source: &str, text: &str) -> Result<NamedScenario, InputEr
 
 /// The scenarios shipped in `scenarios/`, compiled into the binary.
 pub const BUILTIN_SCENARIO_FILES: [(&str, &str); 10] = [
-    ("brake-ahead.toml", include_str!("../../scenarios/brake-ahead.toml")),
-    ("cut-in-from-left.toml", include_str!("../../scenarios/cut-in-from-left.toml")),
-    ("drift-to-edge.toml", include_str!("../../scenarios/drift-to-edge.toml")),
-    ("head-on-swerve.toml", include_str!("../../scenarios/head-on-swerve.toml")),
-    ("merge-into-your-lane.toml", include_str!("../../scenarios/merge-into-your-lane.toml")),
-    ("open-road.toml", include_str!("../../scenarios/open-road.toml")),
-    ("overtake-slow-car.toml", include_str!("../../scenarios/overtake-slow-car.toml")),
-    ("side-by-side.toml", include_str!("../../scenarios/side-by-side.toml")),
-    ("start-off-centre.toml", include_str!("../../scenarios/start-off-centre.toml")),
-    ("weaving-neighbour.toml", include_str!("../../scenarios/weaving-neighbour.toml")),
+    (
+        "brake-ahead.toml",
+        include_str!("../../scenarios/brake-ahead.toml"),
+    ),
+    (
+        "cut-in-from-left.toml",
+        include_str!("../../scenarios/cut-in-from-left.toml"),
+    ),
+    (
+        "drift-to-edge.toml",
+        include_str!("../../scenarios/drift-to-edge.toml"),
+    ),
+    (
+        "head-on-swerve.toml",
+        include_str!("../../scenarios/head-on-swerve.toml"),
+    ),
+    (
+        "merge-into-your-lane.toml",
+        include_str!("../../scenarios/merge-into-your-lane.toml"),
+    ),
+    (
+        "open-road.toml",
+        include_str!("../../scenarios/open-road.toml"),
+    ),
+    (
+        "overtake-slow-car.toml",
+        include_str!("../../scenarios/overtake-slow-car.toml"),
+    ),
+    (
+        "side-by-side.toml",
+        include_str!("../../scenarios/side-by-side.toml"),
+    ),
+    (
+        "start-off-centre.toml",
+        include_str!("../../scenarios/start-off-centre.toml"),
+    ),
+    (
+        "weaving-neighbour.toml",
+        include_str!("../../scenarios/weaving-neighbour.toml"),
+    ),
 ];
 
 /// The compiled-in scenario set.

@@ -52,5 +52,8 @@ pub fn config_with(from: &str, to: &str) -> PathBuf {
 /// The 1-based line of `needle` in the shipped config with the replacement applied.
 pub fn line_of(path: &PathBuf, needle: &str) -> usize {
     let text = std::fs::read_to_string(path).expect("read");
-    text.lines().position(|l| l.contains(needle)).expect("needle") + 1
+    text.lines()
+        .position(|l| l.contains(needle))
+        .expect("needle")
+        + 1
 }
