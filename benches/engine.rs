@@ -16,7 +16,15 @@ use std::hint::black_box;
 /// A posterior holding `n` answers of the ideal teacher to active queries.
 fn posterior_after(n: usize) -> Posterior {
     let mut e = Elicitation::new(EngineConfig::default());
-    oracle::run(&mut e, &Teacher::Ideal, &PAPER_W_TRUE, n, |_, _| {});
+    let _ = oracle::run(
+        &mut e,
+        &Teacher::Ideal,
+        &PAPER_W_TRUE,
+        n,
+        &mut drivepref::session::NullLog,
+        None,
+        |_, _| {},
+    );
     e.posterior().clone()
 }
 

@@ -60,6 +60,8 @@ pub struct Elicitation {
     posterior: Posterior,
     samples: Samples,
     asked: Vec<Query>,
+    /// Comparisons taken from a reference session (the paper's jump start); never undone.
+    reference: usize,
     pending: Option<Query>,
     timing: Timing,
 }
@@ -75,7 +77,21 @@ impl Elicitation {
     /// Rebuild from recorded answers (resume, replay, a reference prior): each (query, answer)
     /// is added without re-synthesis; the samples are those of the last posterior.
     pub fn with_history(config: EngineConfig, history: &[(Query, Answer)]) -> Self {
+        Elicitation::with_reference_and_history(config, &[], history)
+    }
+
+    /// Start from a reference posterior (the answers of another session, Sec. VII-A: "we
+    /// jumpstart the weights w with a reference starting distribution"), then `history`.
+    pub fn with_reference_and_history(
+        config: EngineConfig,
+        reference: &[Comparison],
+        history: &[(Query, Answer)],
+    ) -> Self {
         let mut e = Elicitation::new_unsampled(config);
+        for c in reference {
+            e.posterior.add(*c);
+        }
+        e.reference = reference.len();
         for (q, a) in history {
             e.posterior.add(Comparison {
                 psi: q.psi,
@@ -105,6 +121,7 @@ impl Elicitation {
                 acceptance: 0.0,
             },
             asked: Vec::new(),
+            reference: 0,
             pending: None,
             timing: Timing::default(),
         }
@@ -172,6 +189,9 @@ impl Elicitation {
     /// Take back the last answer; the posterior and samples are recomputed, and the undone query
     /// becomes the next one again (it is regenerated identically).
     pub fn undo(&mut self) -> Option<(Query, Answer)> {
+        if self.asked.is_empty() {
+            return None;
+        }
         let c = self.posterior.pop()?;
         let q = self.asked.pop()?;
         self.pending = None;
@@ -189,14 +209,21 @@ impl Elicitation {
 
     /// The answered queries, in order, with their answers.
     pub fn history(&self) -> impl Iterator<Item = (&Query, Answer)> {
-        self.asked
-            .iter()
-            .zip(self.posterior.comparisons().iter().map(|c| c.answer))
+        self.asked.iter().zip(
+            self.posterior.comparisons()[self.reference..]
+                .iter()
+                .map(|c| c.answer),
+        )
     }
 
-    /// Number of answers given.
+    /// Number of answers given in this session (reference answers not counted).
     pub fn answers(&self) -> usize {
-        self.posterior.len()
+        self.asked.len()
+    }
+
+    /// Number of comparisons taken from a reference session.
+    pub fn reference_answers(&self) -> usize {
+        self.reference
     }
 
     pub fn timing(&self) -> Timing {

@@ -116,12 +116,11 @@ pub fn line_of_key(text: &str, section: &str, key: &str) -> Option<usize> {
             current = header.trim_end_matches(']').trim().to_string();
             continue;
         }
-        if current == section {
-            if let Some((k, _)) = l.split_once('=') {
-                if k.trim().trim_matches('"') == key {
-                    return Some(i + 1);
-                }
-            }
+        if current == section
+            && let Some((k, _)) = l.split_once('=')
+            && k.trim().trim_matches('"') == key
+        {
+            return Some(i + 1);
         }
     }
     None

@@ -14,12 +14,15 @@
 pub mod config;
 pub mod elicit;
 pub mod input_error;
+pub mod likert;
 pub mod optim;
 pub mod oracle;
 pub mod plan;
 pub mod query;
 pub mod reward;
 pub mod rng;
+pub mod session;
 pub mod stats;
 pub mod teacher;
+pub mod tui;
 pub mod world;

@@ -1,11 +1,14 @@
 //! A simulated user driving the learning loop: the paper's simulation experiment, one run.
 
 use crate::elicit::Elicitation;
+use crate::query::Query;
 use crate::reward::{Answer, Weights};
 use crate::rng::{Purpose, Stream};
+use crate::session::{Event, QueryRecord, SessionLog};
 use crate::stats::{median, quantile};
 use crate::teacher::Teacher;
 use serde::Serialize;
+use std::io;
 
 /// What happened at one query.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -34,39 +37,63 @@ pub struct Summary {
     pub p95_ms: f64,
 }
 
-/// Ask `teacher` until `engine` holds `queries` answers, reporting each step.
+/// Ask `teacher` until `engine` holds `queries` answers. Each query and answer is recorded in
+/// `log` (flushed) before `on_step` reports it. `already_shown` is a query the log holds unanswered
+/// (a resumed session): when the engine regenerates it, it is not recorded twice.
 pub fn run(
     engine: &mut Elicitation,
     teacher: &Teacher,
     w_true: &Weights,
     queries: usize,
+    log: &mut dyn SessionLog,
+    already_shown: Option<&Query>,
     mut on_step: impl FnMut(&StepReport, &Elicitation),
-) -> Summary {
+) -> io::Result<Summary> {
     let mut times = Vec::with_capacity(queries);
     let seed = engine.config().seed;
+    let mut already_shown = already_shown.cloned();
     while engine.answers() < queries {
         let k = engine.answers();
         let query = engine.next_query().clone();
-        let ms = engine.timing().total_ms();
+        let timing = engine.timing();
+        if already_shown.take().as_ref() != Some(&query) {
+            log.record(&Event::Query(QueryRecord {
+                index: k + 1,
+                query: query.clone(),
+                sample_ms: timing.sample_ms,
+                generate_ms: timing.generate_ms,
+            }))?;
+        }
         let mut rng = Stream::new(seed, Purpose::Teacher, k as u64);
         let answer = teacher.answer(&engine.config().world, w_true, &query, &mut rng);
         engine.answer(answer);
-        times.push(ms);
+        let m = engine.alignment(w_true);
+        log.record(&Event::Answer {
+            index: k + 1,
+            answer,
+            response_ms: 0.0,
+            posterior_mean: engine.samples().mean(),
+            m: Some(m),
+        })?;
+        times.push(timing.total_ms());
         let report = StepReport {
             query: k + 1,
-            m: engine.alignment(w_true),
+            m,
             answer,
             psi: query.psi,
-            ms,
+            ms: timing.total_ms(),
             objective: query.objective,
         };
         on_step(&report, engine);
     }
-    Summary {
+    log.record(&Event::End {
+        answers: engine.answers(),
+    })?;
+    Ok(Summary {
         method: engine.config().method.name().to_string(),
         queries: engine.answers(),
         m: engine.alignment(w_true),
         median_ms: median(&times),
         p95_ms: quantile(&times, 0.95),
-    }
+    })
 }

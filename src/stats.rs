@@ -46,3 +46,59 @@ mod tests {
         assert!(median(&[]).is_nan());
     }
 }
+
+/// One-way ANOVA of `groups`: (F, degrees of freedom between, within, p-value).
+/// None when it is undefined (fewer than two groups, or no within-group freedom).
+pub fn one_way_anova(groups: &[Vec<f64>]) -> Option<(f64, usize, usize, f64)> {
+    use statrs::distribution::{ContinuousCDF, FisherSnedecor};
+    let groups: Vec<&Vec<f64>> = groups.iter().filter(|g| !g.is_empty()).collect();
+    let k = groups.len();
+    let n: usize = groups.iter().map(|g| g.len()).sum();
+    if k < 2 || n <= k {
+        return None;
+    }
+    let grand = groups.iter().flat_map(|g| g.iter()).sum::<f64>() / n as f64;
+    let mut between = 0.0;
+    let mut within = 0.0;
+    for g in &groups {
+        let m = g.iter().sum::<f64>() / g.len() as f64;
+        between += g.len() as f64 * (m - grand).powi(2);
+        within += g.iter().map(|x| (x - m).powi(2)).sum::<f64>();
+    }
+    let (df1, df2) = (k - 1, n - k);
+    let f = if within == 0.0 {
+        if between == 0.0 { 0.0 } else { f64::INFINITY }
+    } else {
+        (between / df1 as f64) / (within / df2 as f64)
+    };
+    let p = if f.is_infinite() {
+        0.0
+    } else {
+        FisherSnedecor::new(df1 as f64, df2 as f64)
+            .map(|d| 1.0 - d.cdf(f))
+            .unwrap_or(f64::NAN)
+    };
+    Some((f, df1, df2, p))
+}
+
+#[cfg(test)]
+mod anova_tests {
+    use super::*;
+
+    #[test]
+    fn anova_by_hand() {
+        // Groups {1,2,3}, {4,5,6}, {7,8,9}: grand mean 5; SSB = 3·(4+0+4) = 24, SSW = 6;
+        // F = (24/2)/(6/6) = 12; p = P(F(2,6) > 12) = (1 + 12·2/6)^(−3) = 5^(−3)·... for
+        // df1 = 2 the tail is (1 + df1·F/df2)^(−df2/2) = (1 + 4)^(−3) = 0.008.
+        let g = vec![
+            vec![1.0, 2.0, 3.0],
+            vec![4.0, 5.0, 6.0],
+            vec![7.0, 8.0, 9.0],
+        ];
+        let (f, d1, d2, p) = one_way_anova(&g).expect("defined");
+        assert!((f - 12.0).abs() < 1e-12);
+        assert_eq!((d1, d2), (2, 6));
+        assert!((p - 0.008).abs() < 1e-9, "{p}");
+        assert!(one_way_anova(&[vec![1.0]]).is_none());
+    }
+}

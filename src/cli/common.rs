@@ -71,8 +71,102 @@ pub fn resolve(
         cfg.oracle.teacher = t.clone();
     }
     if let Some(w) = &oracle.w_true {
-        let w = parse_weights(w).map_err(|e| InputError::flag("--w-true", e))?;
+        let as_file = std::path::Path::new(w);
+        let w = if as_file.is_file() {
+            weights_from_export(as_file)
+        } else {
+            parse_weights(w)
+        }
+        .map_err(|e| InputError::flag("--w-true", e))?;
         cfg.oracle.w_true = w.to_vec();
     }
     cfg.validate("command line", "")
+}
+
+/// A session journal opened to be continued.
+pub struct Resumed {
+    pub config: ValidConfig,
+    pub engine: drivepref::elicit::Elicitation,
+    pub writer: drivepref::session::JournalWriter,
+    /// A query the journal shows as asked but not answered.
+    pub pending: Option<drivepref::query::Query>,
+}
+
+/// Read a journal, rebuild its posterior, and reopen it for appending. `mode` is the mode the
+/// journal must have been written in (`oracle` or `run`).
+pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, InputError> {
+    use drivepref::session::{JournalWriter, read_journal, replay};
+    let shown = path.display().to_string();
+    let journal = read_journal(path)?;
+    if let Some(line) = journal.torn_line {
+        eprintln!("warning: {shown}:{line}: torn last line (an interrupted write) ignored");
+    }
+    if journal.header.mode != mode {
+        return Err(InputError::new(
+            &shown,
+            format!(
+                "was written by `drivepref {}`, not `{mode}`",
+                journal.header.mode
+            ),
+        )
+        .at_line(1));
+    }
+    let config = replay::header_config(&shown, &journal.header)?;
+    let rebuilt = replay::rebuild(&shown, &journal)?;
+    if rebuilt.ended {
+        return Err(InputError::new(
+            &shown,
+            "this session has ended; nothing to resume",
+        ));
+    }
+    let engine = drivepref::elicit::Elicitation::with_reference_and_history(
+        config.engine.clone(),
+        &replay::reference_of(&journal.header),
+        &rebuilt.history,
+    );
+    let writer = JournalWriter::reopen(path, journal.valid_len)
+        .map_err(|e| InputError::new(&shown, format!("cannot append: {e}")))?;
+    Ok(Resumed {
+        config,
+        engine,
+        writer,
+        pending: rebuilt.pending,
+    })
+}
+
+/// `--w-true` given as a file written by `drivepref export` (TOML or JSON).
+pub fn weights_from_export(path: &std::path::Path) -> Result<drivepref::reward::Weights, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let export: drivepref::session::export::Export = if text.trim_start().starts_with('{') {
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?
+    } else {
+        toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?
+    };
+    let joined: Vec<String> = export.w_true.iter().map(f64::to_string).collect();
+    parse_weights(&joined.join(","))
+}
+
+/// A journal read and rebuilt (not opened for writing).
+pub struct Opened {
+    pub engine: drivepref::elicit::Elicitation,
+    pub rebuilt: drivepref::session::replay::Rebuilt,
+}
+
+/// Read a journal and rebuild its final posterior.
+pub fn open_readonly(path: &std::path::Path) -> Result<Opened, InputError> {
+    use drivepref::session::{read_journal, replay};
+    let shown = path.display().to_string();
+    let journal = read_journal(path)?;
+    if let Some(line) = journal.torn_line {
+        eprintln!("warning: {shown}:{line}: torn last line (an interrupted write) ignored");
+    }
+    let config = replay::header_config(&shown, &journal.header)?;
+    let rebuilt = replay::rebuild(&shown, &journal)?;
+    let engine = drivepref::elicit::Elicitation::with_reference_and_history(
+        config.engine.clone(),
+        &replay::reference_of(&journal.header),
+        &rebuilt.history,
+    );
+    Ok(Opened { engine, rebuilt })
 }

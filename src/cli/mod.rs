@@ -1,7 +1,10 @@
 //! Command-line parsing and the subcommands.
 
 mod common;
+mod export_cmd;
 mod oracle_cmd;
+mod replay_cmd;
+mod run_cmd;
 
 use clap::{Parser, Subcommand};
 use drivepref::input_error::InputError;
@@ -16,8 +19,16 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Teach drivepref how you want the car to drive (the interactive TUI; the default).
+    Run(run_cmd::RunArgs),
+    /// Continue an interrupted `run` session in the TUI.
+    Resume(run_cmd::ResumeArgs),
     /// Run a simulated user headless (the paper's simulation experiment, one run).
     Oracle(oracle_cmd::OracleArgs),
+    /// Step through a recorded session, or verify it (`--verify`).
+    Replay(replay_cmd::ReplayArgs),
+    /// Print what a session learned (weights, answers, Likert results).
+    Export(export_cmd::ExportArgs),
 }
 
 /// Run the program; returns the exit code.
@@ -30,11 +41,12 @@ pub fn main() -> i32 {
         }
     };
     let result = match cli.command {
+        Some(Command::Run(args)) => run_cmd::run(&args),
+        Some(Command::Resume(args)) => run_cmd::resume(&args),
         Some(Command::Oracle(args)) => oracle_cmd::run(&args),
-        None => Err(CliError::Input(InputError::new(
-            "command line",
-            "no subcommand given; try `drivepref oracle` or `drivepref --help`",
-        ))),
+        Some(Command::Replay(args)) => replay_cmd::run(&args),
+        Some(Command::Export(args)) => export_cmd::run(&args),
+        None => run_cmd::run(&run_cmd::RunArgs::default()),
     };
     match result {
         Ok(code) => code,

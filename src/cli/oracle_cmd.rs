@@ -1,12 +1,14 @@
 //! `drivepref oracle`: a simulated user answers every query, headless.
 
 use super::CliError;
-use super::common::{EngineArgs, OracleOverrides, resolve};
+use super::common::{EngineArgs, OracleOverrides, open_for_resume, resolve};
 use clap::Args;
 use drivepref::elicit::Elicitation;
-use drivepref::oracle;
+use drivepref::oracle::{self, StepReport};
+use drivepref::session::{Header, JournalWriter, NullLog, SessionLog};
 use serde_json::json;
 use std::io::Write;
+use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct OracleArgs {
@@ -16,24 +18,76 @@ pub struct OracleArgs {
     /// Simulated user: ideal, flip:P or boltzmann:B.
     #[arg(long, value_name = "TEACHER")]
     teacher: Option<String>,
-    /// True weights a,b,c,d,e (road boundary, lanes, speed, heading, collision); normalised.
+    /// True weights a,b,c,d,e (road boundary, lanes, speed, heading, collision), normalised; or
+    /// a file written by `drivepref export`.
     #[arg(long, value_name = "W", allow_hyphen_values = true)]
     w_true: Option<String>,
     /// One JSON object per line instead of text.
     #[arg(long)]
     json: bool,
+    /// Write the session journal here (a new file).
+    #[arg(long, value_name = "PATH", conflicts_with = "resume")]
+    session: Option<PathBuf>,
+    /// Continue the interrupted session in this journal (its header gives every setting).
+    #[arg(long, value_name = "PATH")]
+    resume: Option<PathBuf>,
     #[command(flatten)]
     engine: EngineArgs,
 }
 
+fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::Result<()> {
+    if json {
+        writeln!(
+            out,
+            "{}",
+            json!({"query": step.query, "m": step.m, "answer": step.answer.letter(),
+                   "psi": step.psi, "ms": step.ms, "objective": step.objective})
+        )?;
+    } else {
+        writeln!(
+            out,
+            "query {:>3}  m={:.4}  answer={}  ms={:.1}",
+            step.query,
+            step.m,
+            step.answer.letter(),
+            step.ms
+        )?;
+    }
+    out.flush()
+}
+
 pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
-    let overrides = OracleOverrides {
-        method: args.method.clone(),
-        teacher: args.teacher.clone(),
-        w_true: args.w_true.clone(),
-    };
-    let cfg = resolve(&args.engine, &overrides, false)?;
-    let mut engine = Elicitation::new(cfg.engine.clone());
+    let io_err = |what: &str, e: std::io::Error| CliError::Io(format!("{what}: {e}"));
+    let (cfg, mut engine, mut log, pending): (_, _, Box<dyn SessionLog>, _) =
+        if let Some(path) = &args.resume {
+            let r = open_for_resume(path, "oracle")?;
+            (r.config, r.engine, Box::new(r.writer), r.pending)
+        } else {
+            let overrides = OracleOverrides {
+                method: args.method.clone(),
+                teacher: args.teacher.clone(),
+                w_true: args.w_true.clone(),
+            };
+            let cfg = resolve(&args.engine, &overrides, false)?;
+            let engine = Elicitation::new(cfg.engine.clone());
+            let log: Box<dyn SessionLog> = match &args.session {
+                Some(path) => {
+                    let header = Header::new("oracle", &cfg, cfg.oracle.queries, &[]);
+                    Box::new(JournalWriter::create(path, &header).map_err(|e| {
+                    if e.kind() == std::io::ErrorKind::AlreadyExists {
+                        CliError::Input(drivepref::input_error::InputError::new(
+                            path.display().to_string(),
+                            "already exists; use --resume to continue it, or choose another path",
+                        ))
+                    } else {
+                        io_err(&format!("cannot create {}", path.display()), e)
+                    }
+                })?)
+                }
+                None => Box::new(NullLog),
+            };
+            (cfg, engine, log, None)
+        };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut write_error: Option<std::io::Error> = None;
@@ -43,34 +97,17 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         &cfg.oracle.teacher,
         &cfg.oracle.w_true,
         cfg.oracle.queries,
+        log.as_mut(),
+        pending.as_ref(),
         |step, _| {
-            if write_error.is_some() {
-                return;
-            }
-            let r = if json {
-                writeln!(
-                    out,
-                    "{}",
-                    json!({"query": step.query, "m": step.m, "answer": step.answer.letter(),
-                           "psi": step.psi, "ms": step.ms, "objective": step.objective})
-                )
-            } else {
-                writeln!(
-                    out,
-                    "query {:>3}  m={:.4}  answer={}  ms={:.1}",
-                    step.query,
-                    step.m,
-                    step.answer.letter(),
-                    step.ms
-                )
-            };
-            if let Err(e) = r.and_then(|_| out.flush()) {
-                write_error = Some(e);
+            if write_error.is_none() {
+                write_error = print_step(&mut out, json, step).err();
             }
         },
-    );
+    )
+    .map_err(|e| io_err("cannot write the session journal", e))?;
     if let Some(e) = write_error {
-        return Err(CliError::Io(format!("cannot write output: {e}")));
+        return Err(io_err("cannot write output", e));
     }
     let r = if json {
         writeln!(out, "{}", json!({"summary": summary}))
@@ -81,6 +118,6 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             summary.method, summary.queries, summary.m, summary.median_ms, summary.p95_ms
         )
     };
-    r.map_err(|e| CliError::Io(format!("cannot write output: {e}")))?;
+    r.map_err(|e| io_err("cannot write output", e))?;
     Ok(0)
 }

@@ -122,15 +122,16 @@ impl AdaptiveMetropolis {
             if accept || i > c.burn_in {
                 moments.push(&w);
             }
-            if i > c.burn_in && i % interval == 0 {
-                if let Some(cov) = moments.covariance() {
-                    let adapted = cov * SCALE + Mat::identity() * JITTER;
-                    if let Some(l) = Cholesky::new(adapted) {
-                        chol = l.l();
-                    }
+            if i > c.burn_in
+                && i % interval == 0
+                && let Some(cov) = moments.covariance()
+            {
+                let adapted = cov * SCALE + Mat::identity() * JITTER;
+                if let Some(l) = Cholesky::new(adapted) {
+                    chol = l.l();
                 }
             }
-            if i >= c.burn_in && (i - c.burn_in) % thin == 0 {
+            if i >= c.burn_in && (i - c.burn_in).is_multiple_of(thin) {
                 kept.push(to_weights(&w));
             }
         }

@@ -1,0 +1,71 @@
+//! `drivepref replay PATH [--verify]`: look at a recorded session, or check it.
+
+use super::CliError;
+use clap::Args;
+use drivepref::session::{read_journal, replay};
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct ReplayArgs {
+    /// The session journal.
+    path: PathBuf,
+    /// Recompute every query and posterior from the header's seed and the recorded answers and
+    /// check them against the journal; exit 1 on a mismatch.
+    #[arg(long)]
+    verify: bool,
+    /// Print the session as text instead of opening the viewer.
+    #[arg(long)]
+    text: bool,
+}
+
+pub fn run(args: &ReplayArgs) -> Result<i32, CliError> {
+    let shown = args.path.display().to_string();
+    let journal = read_journal(&args.path)?;
+    if let Some(line) = journal.torn_line {
+        eprintln!("warning: {shown}:{line}: torn last line (an interrupted write) ignored");
+    }
+    if args.verify {
+        let (mismatches, n) = replay::verify(&shown, &journal)?;
+        for m in &mismatches {
+            println!("mismatch: {m}");
+        }
+        if mismatches.is_empty() {
+            println!("verified: {n} events");
+            return Ok(0);
+        }
+        return Ok(1);
+    }
+    let rebuilt = replay::rebuild(&shown, &journal)?;
+    if args.text || !super::run_cmd::stdout_is_terminal() {
+        print_text(&journal, &rebuilt);
+        return Ok(0);
+    }
+    super::run_cmd::replay_viewer(&shown, &journal, &rebuilt)
+}
+
+fn print_text(journal: &drivepref::session::Journal, r: &replay::Rebuilt) {
+    let h = &journal.header;
+    println!(
+        "{} session, {} answers, seed {}, method {}, started {}",
+        h.mode,
+        r.history.len(),
+        h.seed,
+        h.config.oracle.method,
+        h.created
+    );
+    for (k, (q, a)) in r.history.iter().enumerate() {
+        let psi: Vec<String> = q.psi.iter().map(|x| format!("{x:+.3}")).collect();
+        println!(
+            "query {:>3}  answer={}  psi=[{}]",
+            k + 1,
+            a.letter(),
+            psi.join(", ")
+        );
+    }
+    for l in &r.likert {
+        println!(
+            "likert  {}  {}  rating={}",
+            l.scenario, l.condition, l.rating
+        );
+    }
+}

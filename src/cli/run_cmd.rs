@@ -1,0 +1,155 @@
+//! `drivepref run` (the default) and `drivepref resume`: the interactive TUI.
+
+use super::CliError;
+use super::common::{EngineArgs, OracleOverrides, open_for_resume, open_readonly, resolve};
+use clap::Args;
+use drivepref::config::PlotStyle;
+use drivepref::elicit::Elicitation;
+use drivepref::input_error::InputError;
+use drivepref::session::{Header, JournalWriter, replay};
+use drivepref::tui::{self, app::App, worker::EngineTask};
+use drivepref::world::scenario::NamedScenario;
+use drivepref::world::scenario_file::{builtin_scenarios, load_scenario_dir};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug, Default)]
+pub struct RunArgs {
+    /// Lane-plot renderer: ascii or braille.
+    #[arg(long, value_name = "STYLE")]
+    plot: Option<String>,
+    /// Write the session journal here (default: sessions/<UTC date-time>.jsonl).
+    #[arg(long, value_name = "PATH")]
+    session: Option<PathBuf>,
+    /// Start from the answers of a reference session (a journal).
+    #[arg(long, value_name = "PATH")]
+    prior: Option<PathBuf>,
+    /// Use the scenarios in this directory for the Likert phase (default: the built-in 10).
+    #[arg(long, value_name = "DIR")]
+    scenarios: Option<PathBuf>,
+    #[command(flatten)]
+    engine: EngineArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct ResumeArgs {
+    /// The journal of the interrupted session.
+    path: PathBuf,
+    /// Lane-plot renderer: ascii or braille.
+    #[arg(long, value_name = "STYLE")]
+    plot: Option<String>,
+    /// Use the scenarios in this directory for the Likert phase.
+    #[arg(long, value_name = "DIR")]
+    scenarios: Option<PathBuf>,
+}
+
+pub fn stdout_is_terminal() -> bool {
+    std::io::stdout().is_terminal()
+}
+
+fn scenarios(dir: &Option<PathBuf>) -> Result<Vec<NamedScenario>, InputError> {
+    match dir {
+        Some(d) => load_scenario_dir(d),
+        None => Ok(builtin_scenarios()),
+    }
+}
+
+fn plot_style(flag: &Option<String>, default: PlotStyle) -> Result<PlotStyle, InputError> {
+    match flag {
+        Some(s) => PlotStyle::parse(s).ok_or_else(|| {
+            InputError::flag(
+                "--plot",
+                format!("unknown plot `{s}`: expected ascii or braille"),
+            )
+        }),
+        None => Ok(default),
+    }
+}
+
+fn require_terminal() -> Result<(), CliError> {
+    if std::io::stdin().is_terminal() && stdout_is_terminal() {
+        Ok(())
+    } else {
+        Err(CliError::Input(InputError::new(
+            "terminal",
+            "drivepref run needs an interactive terminal; for a headless run use `drivepref oracle`",
+        )))
+    }
+}
+
+fn default_session_path() -> PathBuf {
+    let stamp = drivepref::session::utc_now().replace(':', "-");
+    Path::new("sessions").join(format!("{stamp}.jsonl"))
+}
+
+pub fn run(args: &RunArgs) -> Result<i32, CliError> {
+    let mut engine_args = args.engine.clone();
+    if engine_args.seed.is_none() {
+        engine_args.seed = Some(rand::random::<u64>() >> 12);
+    }
+    let cfg = resolve(&engine_args, &OracleOverrides::default(), true)?;
+    let plot = plot_style(&args.plot, cfg.tui.plot)?;
+    let scenarios = scenarios(&args.scenarios)?;
+    let reference = match &args.prior {
+        Some(p) => {
+            let o = open_readonly(p)?;
+            o.engine.posterior().comparisons().to_vec()
+        }
+        None => Vec::new(),
+    };
+    require_terminal()?;
+    let path = args.session.clone().unwrap_or_else(default_session_path);
+    let header = Header::new("run", &cfg, cfg.tui.queries, &reference);
+    let writer = JournalWriter::create(&path, &header).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::AlreadyExists {
+            CliError::Input(InputError::new(
+                path.display().to_string(),
+                "already exists; `drivepref resume` continues it",
+            ))
+        } else {
+            CliError::Io(format!("cannot create {}: {e}", path.display()))
+        }
+    })?;
+    let engine = Elicitation::with_reference_and_history(cfg.engine.clone(), &reference, &[]);
+    let task = EngineTask::new(engine, Box::new(writer), cfg.tui.queries, scenarios, None);
+    let app = App::new(
+        cfg.tui.queries,
+        plot,
+        tui::color_enabled(),
+        Some(path.display().to_string()),
+    );
+    tui::run(task, app).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
+    eprintln!("session saved in {}", path.display());
+    Ok(0)
+}
+
+pub fn resume(args: &ResumeArgs) -> Result<i32, CliError> {
+    let scenarios = scenarios(&args.scenarios)?;
+    require_terminal()?;
+    let r = open_for_resume(&args.path, "run")?;
+    let plot = plot_style(&args.plot, r.config.tui.plot)?;
+    let total = r.config.tui.queries;
+    let task = EngineTask::new(r.engine, Box::new(r.writer), total, scenarios, r.pending);
+    let app = App::new(
+        total,
+        plot,
+        tui::color_enabled(),
+        Some(args.path.display().to_string()),
+    );
+    tui::run(task, app).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
+    eprintln!("session saved in {}", args.path.display());
+    Ok(0)
+}
+
+/// The replay viewer (for now: the text listing, until the viewer lands).
+pub fn replay_viewer(
+    _source: &str,
+    journal: &drivepref::session::Journal,
+    rebuilt: &replay::Rebuilt,
+) -> Result<i32, CliError> {
+    let _ = (journal, rebuilt);
+    Err(CliError::Input(InputError::new(
+        "command line",
+        "the replay viewer is not built yet; use `drivepref replay PATH --text` or `--verify`",
+    )))
+}

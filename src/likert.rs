@@ -1,0 +1,197 @@
+//! The Likert phase of the usability study (Sec. VII): for each test scenario, the human car's
+//! trajectory optimal for the learned w* = E[w] and for two perturbations, rated 1–7 blind.
+
+use crate::optim;
+use crate::plan::plan;
+use crate::reward::{Weights, norm};
+use crate::rng::{Purpose, Stream};
+use crate::world::scenario::NamedScenario;
+use crate::world::{Bounds, HORIZON, Trajectory, World};
+use serde::{Deserialize, Serialize};
+
+/// The three conditions of the study.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Condition {
+    /// w* = E[w], the learned weights.
+    Learned,
+    /// w1 = w* + N(0, (0.1‖w*‖)²): a slight perturbation.
+    Slight,
+    /// w2 = w* + N(0, ‖w*‖²): a large perturbation.
+    Large,
+}
+
+impl Condition {
+    pub const ALL: [Condition; 3] = [Condition::Learned, Condition::Slight, Condition::Large];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Condition::Learned => "w*",
+            Condition::Slight => "w1",
+            Condition::Large => "w2",
+        }
+    }
+
+    pub fn describe(self) -> &'static str {
+        match self {
+            Condition::Learned => "learned w*",
+            Condition::Slight => "w1, slightly perturbed",
+            Condition::Large => "w2, strongly perturbed",
+        }
+    }
+
+    /// Standard deviation of the perturbation, as a multiple of ‖w*‖.
+    pub fn noise_scale(self) -> f64 {
+        match self {
+            Condition::Learned => 0.0,
+            Condition::Slight => 0.1,
+            Condition::Large => 1.0,
+        }
+    }
+}
+
+/// One trajectory to rate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LikertItem {
+    pub scenario: NamedScenario,
+    pub condition: Condition,
+    pub weights: Weights,
+    pub human: Trajectory,
+    pub other: Trajectory,
+}
+
+/// Smallest largest-distance (road units) between a perturbed trajectory and the learned one
+/// for the difference to count as visible (a car is 0.15 long; a lane 0.13 wide).
+pub const VISIBLE_DISTANCE: f64 = 0.03;
+/// Perturbations tried per scenario before taking the most different one.
+pub const MAX_DRAWS: usize = 30;
+
+/// The trajectory optimal for `w` in `scenario` (planned from zero controls).
+pub fn optimal_trajectory(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &NamedScenario,
+    w: &Weights,
+    settings: &optim::Settings,
+) -> Trajectory {
+    let u = plan(
+        world,
+        bounds,
+        &scenario.scenario,
+        w,
+        &[[0.0, 0.0]; HORIZON],
+        settings,
+    );
+    scenario.scenario.human_trajectory(world, &u)
+}
+
+/// The items of the phase in a blinded random order: per scenario, w* and two perturbations
+/// resampled until their trajectory differs visibly from w*'s (as the paper does), at most
+/// [`MAX_DRAWS`] times.
+pub fn build_items(
+    world: &World,
+    bounds: &Bounds,
+    scenarios: &[NamedScenario],
+    learned: &Weights,
+    seed: u64,
+    settings: &optim::Settings,
+) -> Vec<LikertItem> {
+    let mut rng = Stream::new(seed, Purpose::Likert, 0);
+    let scale = norm(learned).max(1e-6);
+    let mut items = Vec::new();
+    for sc in scenarios {
+        let other = sc.scenario.other_trajectory(world);
+        let base = optimal_trajectory(world, bounds, sc, learned, settings);
+        items.push(LikertItem {
+            scenario: sc.clone(),
+            condition: Condition::Learned,
+            weights: *learned,
+            human: base.clone(),
+            other: other.clone(),
+        });
+        for cond in [Condition::Slight, Condition::Large] {
+            let mut best: Option<(f64, Weights, Trajectory)> = None;
+            for _ in 0..MAX_DRAWS {
+                let sd = cond.noise_scale() * scale;
+                let w: Weights = std::array::from_fn(|i| learned[i] + sd * rng.normal());
+                let t = optimal_trajectory(world, bounds, sc, &w, settings);
+                let d = t.max_distance(&base);
+                if best.as_ref().is_none_or(|(bd, _, _)| d > *bd) {
+                    best = Some((d, w, t));
+                }
+                if d >= VISIBLE_DISTANCE {
+                    break;
+                }
+            }
+            if let Some((_, w, t)) = best {
+                items.push(LikertItem {
+                    scenario: sc.clone(),
+                    condition: cond,
+                    weights: w,
+                    human: t,
+                    other: other.clone(),
+                });
+            }
+        }
+    }
+    rng.shuffle(&mut items);
+    items
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::scenario_file::builtin_scenarios;
+
+    #[test]
+    fn items_cover_every_scenario_and_condition_in_shuffled_order() {
+        let world = World::default();
+        let scenarios = builtin_scenarios();
+        let w = crate::config::PAPER_W_TRUE;
+        let items = build_items(
+            &world,
+            &Bounds::default(),
+            &scenarios,
+            &w,
+            4,
+            &optim::Settings::default(),
+        );
+        assert_eq!(items.len(), 3 * scenarios.len());
+        for sc in &scenarios {
+            for c in Condition::ALL {
+                assert_eq!(
+                    items
+                        .iter()
+                        .filter(|i| i.scenario.name == sc.name && i.condition == c)
+                        .count(),
+                    1
+                );
+            }
+        }
+        let first_three: Vec<_> = items
+            .iter()
+            .take(3)
+            .map(|i| (&i.scenario.name, i.condition))
+            .collect();
+        let sorted = first_three.iter().all(|(n, _)| *n == first_three[0].0);
+        assert!(
+            !sorted || items[0].condition != Condition::Learned,
+            "order is shuffled"
+        );
+        // The large perturbation moves the car visibly in most scenarios.
+        let visible = items
+            .iter()
+            .filter(|i| i.condition == Condition::Large)
+            .filter(|i| {
+                let base = items
+                    .iter()
+                    .find(|b| {
+                        b.scenario.name == i.scenario.name && b.condition == Condition::Learned
+                    })
+                    .map(|b| b.human.max_distance(&i.human))
+                    .unwrap_or(0.0);
+                base >= VISIBLE_DISTANCE
+            })
+            .count();
+        assert!(visible >= 7, "{visible} of 10");
+    }
+}

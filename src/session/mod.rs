@@ -1,0 +1,56 @@
+//! Sessions that lose nothing: the JSON Lines journal (append + flush + fsync per event),
+//! reading it back (a torn last line is tolerated), rebuilding and verifying, and export.
+
+pub mod event;
+pub mod export;
+pub mod reader;
+pub mod replay;
+pub mod writer;
+
+pub use event::{Event, Header, LikertRecord, QueryRecord};
+pub use reader::{Journal, read_journal};
+pub use writer::{JournalWriter, NullLog, SessionLog};
+
+/// The journal format version this program writes and reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
+pub fn utc_now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    utc_from_unix(secs)
+}
+
+/// ISO 8601 UTC date-time of a Unix time (days-from-civil inverse, Hinnant's algorithm).
+pub fn utc_from_unix(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let y = yoe + era * 400;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = if m <= 2 { y + 1 } else { y };
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        (rem % 3600) / 60,
+        rem % 60
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn utc_by_hand() {
+        assert_eq!(super::utc_from_unix(0), "1970-01-01T00:00:00Z");
+        assert_eq!(super::utc_from_unix(1_798_000_000), "2026-12-23T08:26:40Z");
+        assert_eq!(super::utc_from_unix(951_782_400), "2000-02-29T00:00:00Z");
+    }
+}

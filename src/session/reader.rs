@@ -1,0 +1,108 @@
+//! Reading a journal back. A torn last line (the crash case) is reported and ignored; anything
+//! else malformed is an error naming the file and line.
+
+use super::{Event, FORMAT_VERSION, Header};
+use crate::input_error::InputError;
+use std::path::Path;
+
+/// A journal read from disk.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Journal {
+    pub header: Header,
+    /// The events with their 1-based line numbers.
+    pub events: Vec<(usize, Event)>,
+    /// The line number of a torn last line that was ignored, if any.
+    pub torn_line: Option<usize>,
+    /// Byte length of the valid part (header and whole events).
+    pub valid_len: u64,
+}
+
+/// Read and check a journal.
+pub fn read_journal(path: &Path) -> Result<Journal, InputError> {
+    let shown = path.display().to_string();
+    if path.is_dir() {
+        return Err(InputError::new(
+            &shown,
+            "is a directory, not a session journal",
+        ));
+    }
+    let bytes =
+        std::fs::read(path).map_err(|e| InputError::new(&shown, format!("cannot read: {e}")))?;
+    parse_journal(&shown, &bytes)
+}
+
+/// Parse journal bytes; `source` names the file in errors.
+pub fn parse_journal(source: &str, bytes: &[u8]) -> Result<Journal, InputError> {
+    if bytes.is_empty() {
+        return Err(InputError::new(source, "empty file: no session header").at_line(1));
+    }
+    let mut lines: Vec<(usize, &[u8], bool)> = Vec::new(); // (start offset, text, ends with \n)
+    let mut start = 0;
+    for (i, b) in bytes.iter().enumerate() {
+        if *b == b'\n' {
+            lines.push((start, &bytes[start..i], true));
+            start = i + 1;
+        }
+    }
+    if start < bytes.len() {
+        lines.push((start, &bytes[start..], false));
+    }
+    let last = lines.len();
+    let mut header: Option<Header> = None;
+    let mut events = Vec::new();
+    let mut torn_line = None;
+    let mut valid_len = 0u64;
+    for (n, (offset, raw, complete)) in lines.iter().enumerate() {
+        let line_no = n + 1;
+        let err = |msg: String| InputError::new(source, msg).at_line(line_no);
+        let text = std::str::from_utf8(raw).map_err(|_| err("not UTF-8 text".into()))?;
+        if text.trim().is_empty() {
+            if line_no == 1 {
+                return Err(err("empty first line: no session header".into()));
+            }
+            valid_len = (*offset + raw.len() + usize::from(*complete)) as u64;
+            continue;
+        }
+        if header.is_none() {
+            let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+                err(if *complete {
+                    format!("not a session header: {e}")
+                } else {
+                    format!("truncated session header: {e}")
+                })
+            })?;
+            if value.get("type").and_then(|t| t.as_str()) != Some("header") {
+                return Err(err("the first line is not a session header".into()));
+            }
+            let format = value.get("format").and_then(|f| f.as_u64()).unwrap_or(0);
+            if format > u64::from(FORMAT_VERSION) {
+                return Err(err(format!(
+                    "format version {format} is newer than this drivepref reads \
+                     ({FORMAT_VERSION}); use a newer drivepref"
+                )));
+            }
+            let h: Header = serde_json::from_value(value)
+                .map_err(|e| err(format!("bad session header: {e}")))?;
+            header = Some(h);
+        } else {
+            // Every line is written with its newline in one write before it counts (and before
+            // anything is printed about it): a last line without one was cut by a crash.
+            if line_no == last && !*complete {
+                torn_line = Some(line_no);
+                continue;
+            }
+            match serde_json::from_str::<Event>(text) {
+                Ok(ev) => events.push((line_no, ev)),
+                Err(e) => return Err(err(format!("bad event: {e}"))),
+            }
+        }
+        valid_len = (*offset + raw.len() + usize::from(*complete)) as u64;
+    }
+    let header = header.ok_or_else(|| InputError::new(source, "no session header").at_line(1))?;
+    Ok(Journal {
+        header,
+        events,
+        torn_line,
+        valid_len,
+    })
+}

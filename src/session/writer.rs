@@ -1,0 +1,76 @@
+//! Appending events: each line is written, flushed and fsynced before the program goes on, so a
+//! crash loses at most the line being written.
+
+use super::{Event, Header};
+use serde::Serialize;
+use std::fs::{File, OpenOptions};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// Somewhere events go. The engine's faces write through this, so a session without a file
+/// (tests, experiments) uses [`NullLog`].
+pub trait SessionLog {
+    fn record(&mut self, event: &Event) -> io::Result<()>;
+}
+
+/// A log that keeps nothing.
+pub struct NullLog;
+
+impl SessionLog for NullLog {
+    fn record(&mut self, _event: &Event) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// A JSON Lines journal file.
+pub struct JournalWriter {
+    file: File,
+    path: PathBuf,
+}
+
+impl JournalWriter {
+    /// Create a new journal (refusing to overwrite one) and write its header.
+    pub fn create(path: &Path, header: &Header) -> io::Result<Self> {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
+        }
+        let file = OpenOptions::new().write(true).create_new(true).open(path)?;
+        let mut w = JournalWriter {
+            file,
+            path: path.to_path_buf(),
+        };
+        w.append(header)?;
+        Ok(w)
+    }
+
+    /// Open an existing journal to append to (resume). `valid_len` is the byte length of its
+    /// valid part: a torn last line beyond it is cut off first.
+    pub fn reopen(path: &Path, valid_len: u64) -> io::Result<Self> {
+        let file = OpenOptions::new().write(true).open(path)?;
+        file.set_len(valid_len)?;
+        file.sync_all()?;
+        let file = OpenOptions::new().append(true).open(path)?;
+        Ok(JournalWriter {
+            file,
+            path: path.to_path_buf(),
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn append<T: Serialize>(&mut self, value: &T) -> io::Result<()> {
+        let mut line = serde_json::to_vec(value).map_err(io::Error::other)?;
+        line.push(b'\n');
+        self.file.write_all(&line)?;
+        self.file.flush()?;
+        self.file.sync_data()
+    }
+}
+
+impl SessionLog for JournalWriter {
+    fn record(&mut self, event: &Event) -> io::Result<()> {
+        self.append(event)
+    }
+}

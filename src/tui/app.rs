@@ -1,0 +1,347 @@
+//! The TUI's state and how messages change it (the Elm pattern: Model, Message, update).
+//! Drawing is in `view.rs` and cannot change anything here.
+
+use super::worker::{QueryView, Reply, Request};
+use crate::config::PlotStyle;
+use crate::likert::{Condition, LikertItem};
+use crate::reward::Answer;
+use crate::stats::one_way_anova;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+
+/// The screen in front of the user.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Screen {
+    /// Answering A or B.
+    Elicit,
+    /// Rating trajectories 1–7; the index of the item shown.
+    Likert(usize),
+    /// Mean ratings and the ANOVA.
+    Summary,
+}
+
+/// A window over the screen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Overlay {
+    None,
+    Help,
+    ConfirmQuit,
+}
+
+/// Playback of the 5 steps: the step shown (0..=5) and whether it advances by itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Playback {
+    pub step: usize,
+    pub playing: bool,
+}
+
+/// Mean rating per condition and the one-way ANOVA of rating on condition.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LikertSummary {
+    pub means: Vec<(Condition, f64, usize)>,
+    pub anova: Option<(f64, usize, usize, f64)>,
+}
+
+/// The model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct App {
+    pub screen: Screen,
+    pub overlay: Overlay,
+    pub query: Option<QueryView>,
+    /// The engine is working on the next query.
+    pub thinking: bool,
+    pub playback: Playback,
+    pub total: usize,
+    pub plot: PlotStyle,
+    pub color: bool,
+    /// Where the journal is written (shown to the user).
+    pub session_path: Option<String>,
+    pub likert: Vec<LikertItem>,
+    pub ratings: Vec<Option<u8>>,
+    pub summary: Option<LikertSummary>,
+    /// A one-line message (errors, "nothing to undo").
+    pub status: String,
+    pub quit: bool,
+}
+
+/// Something that happened.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Message {
+    Key(KeyEvent),
+    Engine(Reply),
+    /// Time passed (drives playback).
+    Tick,
+}
+
+/// The number of playback steps (one per control).
+pub const STEPS: usize = crate::world::HORIZON;
+
+impl App {
+    pub fn new(total: usize, plot: PlotStyle, color: bool, session_path: Option<String>) -> Self {
+        App {
+            screen: Screen::Elicit,
+            overlay: Overlay::None,
+            query: None,
+            thinking: true,
+            playback: Playback {
+                step: STEPS,
+                playing: false,
+            },
+            total,
+            plot,
+            color,
+            session_path,
+            likert: Vec::new(),
+            ratings: Vec::new(),
+            summary: None,
+            status: String::new(),
+            quit: false,
+        }
+    }
+
+    /// Apply a message; returns the requests for the engine.
+    pub fn update(&mut self, msg: Message) -> Vec<Request> {
+        match msg {
+            Message::Tick => {
+                if self.playback.playing {
+                    if self.playback.step >= STEPS {
+                        self.playback.playing = false;
+                    } else {
+                        self.playback.step += 1;
+                    }
+                }
+                Vec::new()
+            }
+            Message::Engine(reply) => self.on_reply(reply),
+            Message::Key(key) => {
+                if key.kind != KeyEventKind::Press {
+                    return Vec::new();
+                }
+                self.on_key(key)
+            }
+        }
+    }
+
+    fn on_reply(&mut self, reply: Reply) -> Vec<Request> {
+        match reply {
+            Reply::Query(q) => {
+                self.thinking = false;
+                self.query = Some(*q);
+                self.playback = Playback {
+                    step: STEPS,
+                    playing: false,
+                };
+                self.screen = Screen::Elicit;
+            }
+            Reply::Likert(items) => {
+                self.thinking = false;
+                self.ratings = vec![None; items.len()];
+                self.likert = items;
+                self.screen = if self.likert.is_empty() {
+                    Screen::Summary
+                } else {
+                    Screen::Likert(0)
+                };
+                self.playback = Playback {
+                    step: STEPS,
+                    playing: false,
+                };
+            }
+            Reply::Recorded => {}
+            Reply::NothingToUndo => {
+                self.thinking = false;
+                self.status = "nothing to undo".into();
+            }
+            Reply::Failed(e) => {
+                self.thinking = false;
+                self.status = e;
+            }
+        }
+        Vec::new()
+    }
+
+    fn on_key(&mut self, key: KeyEvent) -> Vec<Request> {
+        if key.modifiers.contains(KeyModifiers::CONTROL) && key.code == KeyCode::Char('c') {
+            // Ctrl-C quits at once: every answer is already in the journal.
+            self.quit = true;
+            return Vec::new();
+        }
+        match self.overlay {
+            Overlay::Help => {
+                if matches!(
+                    key.code,
+                    KeyCode::Char('?') | KeyCode::Esc | KeyCode::Char('q')
+                ) {
+                    self.overlay = Overlay::None;
+                }
+                return Vec::new();
+            }
+            Overlay::ConfirmQuit => {
+                match key.code {
+                    KeyCode::Char('y') | KeyCode::Char('q') | KeyCode::Enter => self.quit = true,
+                    KeyCode::Char('n') | KeyCode::Esc => self.overlay = Overlay::None,
+                    _ => {}
+                }
+                return Vec::new();
+            }
+            Overlay::None => {}
+        }
+        match key.code {
+            KeyCode::Char('?') => {
+                self.overlay = Overlay::Help;
+                return Vec::new();
+            }
+            KeyCode::Char('q') | KeyCode::Esc => {
+                self.overlay = Overlay::ConfirmQuit;
+                return Vec::new();
+            }
+            KeyCode::Char(' ') => {
+                if self.playback.playing {
+                    self.playback.playing = false;
+                } else {
+                    if self.playback.step >= STEPS {
+                        self.playback.step = 0;
+                    }
+                    self.playback.playing = true;
+                }
+                return Vec::new();
+            }
+            KeyCode::Left => {
+                self.playback.playing = false;
+                self.playback.step = self.playback.step.saturating_sub(1);
+                return Vec::new();
+            }
+            KeyCode::Right => {
+                self.playback.playing = false;
+                self.playback.step = (self.playback.step + 1).min(STEPS);
+                return Vec::new();
+            }
+            _ => {}
+        }
+        match self.screen.clone() {
+            Screen::Elicit => self.on_elicit_key(key.code),
+            Screen::Likert(i) => self.on_likert_key(i, key.code),
+            Screen::Summary => Vec::new(),
+        }
+    }
+
+    fn on_elicit_key(&mut self, code: KeyCode) -> Vec<Request> {
+        if self.thinking {
+            return Vec::new();
+        }
+        let answer = match code {
+            KeyCode::Char('a') | KeyCode::Char('A') => Some(Answer::A),
+            KeyCode::Char('b') | KeyCode::Char('B') => Some(Answer::B),
+            KeyCode::Char('u') => {
+                if self.query.as_ref().is_some_and(|q| q.index > 1) {
+                    self.thinking = true;
+                    self.status.clear();
+                    return vec![Request::Undo];
+                }
+                self.status = "nothing to undo".into();
+                return Vec::new();
+            }
+            _ => None,
+        };
+        match answer {
+            Some(answer) => {
+                self.thinking = true;
+                self.status.clear();
+                vec![Request::Answer {
+                    answer,
+                    response_ms: 0.0,
+                }]
+            }
+            None => Vec::new(),
+        }
+    }
+
+    fn on_likert_key(&mut self, i: usize, code: KeyCode) -> Vec<Request> {
+        let KeyCode::Char(c) = code else {
+            return Vec::new();
+        };
+        let Some(rating) = c.to_digit(10).filter(|d| (1..=7).contains(d)) else {
+            return Vec::new();
+        };
+        let rating = rating as u8;
+        if let Some(slot) = self.ratings.get_mut(i) {
+            *slot = Some(rating);
+        }
+        let mut out = vec![Request::Rate {
+            index: i,
+            rating,
+            response_ms: 0.0,
+        }];
+        if i + 1 < self.likert.len() {
+            self.screen = Screen::Likert(i + 1);
+            self.playback = Playback {
+                step: STEPS,
+                playing: false,
+            };
+        } else {
+            self.summary = Some(self.summarize());
+            self.screen = Screen::Summary;
+            out.push(Request::Finish);
+        }
+        out
+    }
+
+    /// Mean rating per condition and the ANOVA of rating on condition.
+    pub fn summarize(&self) -> LikertSummary {
+        let groups: Vec<Vec<f64>> = Condition::ALL
+            .iter()
+            .map(|c| {
+                self.likert
+                    .iter()
+                    .zip(&self.ratings)
+                    .filter(|(item, r)| item.condition == *c && r.is_some())
+                    .filter_map(|(_, r)| r.map(f64::from))
+                    .collect()
+            })
+            .collect();
+        let means = Condition::ALL
+            .iter()
+            .zip(&groups)
+            .map(|(c, g)| (*c, crate::stats::mean_sd(g).0, g.len()))
+            .collect();
+        LikertSummary {
+            means,
+            anova: one_way_anova(&groups),
+        }
+    }
+
+    /// The keys that work on the current screen, for the footer.
+    pub fn footer_keys(&self) -> Vec<(&'static str, &'static str)> {
+        match self.overlay {
+            Overlay::Help => return vec![("?/esc", "close help")],
+            Overlay::ConfirmQuit => return vec![("y", "quit"), ("n", "stay")],
+            Overlay::None => {}
+        }
+        match self.screen {
+            Screen::Elicit if self.thinking => {
+                vec![
+                    ("space", "play"),
+                    ("<-/->", "step"),
+                    ("?", "help"),
+                    ("q", "quit"),
+                ]
+            }
+            Screen::Elicit => vec![
+                ("a", "A better"),
+                ("b", "B better"),
+                ("u", "undo"),
+                ("space", "play"),
+                ("<-/->", "step"),
+                ("?", "help"),
+                ("q", "quit"),
+            ],
+            Screen::Likert(_) => vec![
+                ("1-7", "rate"),
+                ("space", "play"),
+                ("<-/->", "step"),
+                ("?", "help"),
+                ("q", "quit"),
+            ],
+            Screen::Summary => vec![("?", "help"), ("q", "quit")],
+        }
+    }
+}

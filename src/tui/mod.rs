@@ -1,0 +1,102 @@
+//! The interactive terminal face: A/B queries as lane plots, a live posterior, the Likert phase.
+//!
+//! `app` is the model and its update, `view` draws it (and cannot change it), `lane_plot` is the
+//! plot widget, `worker` runs the engine on its own thread so the screen stays live. This is the
+//! only module that knows a terminal exists.
+
+pub mod app;
+pub mod lane_plot;
+pub mod view;
+pub mod worker;
+
+use app::{App, Message};
+use ratatui::crossterm::event::{self, Event as TermEvent};
+use std::io;
+use std::time::{Duration, Instant};
+use worker::{EngineTask, Reply, Request, Worker};
+
+/// Whether colour is wanted: not when `NO_COLOR` is set to anything non-empty.
+pub fn color_enabled() -> bool {
+    std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+}
+
+/// Run the TUI until the user quits. The terminal is restored on return and on panic.
+pub fn run(task: EngineTask, app: App) -> io::Result<()> {
+    let mut terminal = ratatui::init();
+    let result = event_loop(&mut terminal, task, app);
+    ratatui::restore();
+    result
+}
+
+fn stamp(request: Request, shown_at: Instant) -> Request {
+    let ms = shown_at.elapsed().as_secs_f64() * 1e3;
+    match request {
+        Request::Answer { answer, .. } => Request::Answer {
+            answer,
+            response_ms: ms,
+        },
+        Request::Rate { index, rating, .. } => Request::Rate {
+            index,
+            rating,
+            response_ms: ms,
+        },
+        other => other,
+    }
+}
+
+fn event_loop(
+    terminal: &mut ratatui::DefaultTerminal,
+    task: EngineTask,
+    mut app: App,
+) -> io::Result<()> {
+    let worker = Worker::spawn(task);
+    let send = |r: Request| {
+        worker
+            .requests
+            .send(r)
+            .map_err(|_| io::Error::other("engine stopped"))
+    };
+    send(Request::Start)?;
+    let mut shown_at = Instant::now();
+    let mut last_tick = Instant::now();
+    let tick = Duration::from_millis(400);
+    let mut dirty = true;
+    while !app.quit {
+        while let Ok(reply) = worker.replies.try_recv() {
+            if matches!(reply, Reply::Query(_) | Reply::Likert(_)) {
+                shown_at = Instant::now();
+            }
+            app.update(Message::Engine(reply));
+            dirty = true;
+        }
+        if dirty {
+            terminal.draw(|f| view::draw(&app, f))?;
+            dirty = false;
+        }
+        if event::poll(Duration::from_millis(10))? {
+            match event::read()? {
+                TermEvent::Key(key) => {
+                    let before_screen = app.screen.clone();
+                    for r in app.update(Message::Key(key)) {
+                        send(stamp(r, shown_at))?;
+                    }
+                    if app.screen != before_screen {
+                        shown_at = Instant::now();
+                    }
+                    dirty = true;
+                }
+                TermEvent::Resize(_, _) => dirty = true,
+                _ => {}
+            }
+        }
+        if last_tick.elapsed() >= tick {
+            last_tick = Instant::now();
+            if app.playback.playing {
+                app.update(Message::Tick);
+                dirty = true;
+            }
+        }
+    }
+    worker.shutdown();
+    Ok(())
+}

@@ -1,0 +1,395 @@
+//! Drawing. `draw` takes the model by shared reference: it cannot change state.
+
+use super::app::{App, Overlay, Screen};
+use super::lane_plot::{LanePlot, y_range};
+use crate::likert::Condition;
+use crate::reward::{W_DIM, Weights};
+use crate::world::{Road, features::FEATURE_NAMES};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Modifier, Style};
+use ratatui::symbols::border;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
+
+/// The smallest terminal drivepref draws in.
+pub const MIN_WIDTH: u16 = 80;
+pub const MIN_HEIGHT: u16 = 24;
+
+fn bold(app: &App) -> Style {
+    if app.color {
+        Style::default().add_modifier(Modifier::BOLD)
+    } else {
+        Style::default()
+    }
+}
+
+/// Draw the whole screen.
+pub fn draw(app: &App, frame: &mut Frame) {
+    let area = frame.area();
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        let msg = format!(
+            "The terminal is too small: drivepref needs at least {MIN_WIDTH}x{MIN_HEIGHT}, \
+             this one is {}x{}. Enlarge the window (q quits; your answers are saved).",
+            area.width, area.height
+        );
+        frame.render_widget(Paragraph::new(msg).wrap(Wrap { trim: true }), area);
+        return;
+    }
+    let [title, body, footer] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(10),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    frame.render_widget(Paragraph::new(title_line(app)).style(bold(app)), title);
+    match &app.screen {
+        Screen::Elicit => draw_elicit(app, frame, body),
+        Screen::Likert(i) => draw_likert(app, frame, body, *i),
+        Screen::Summary => draw_summary(app, frame, body),
+    }
+    frame.render_widget(Paragraph::new(footer_line(app)), footer);
+    match app.overlay {
+        Overlay::Help => draw_help(app, frame, area),
+        Overlay::ConfirmQuit => draw_confirm(app, frame, area),
+        Overlay::None => {}
+    }
+}
+
+fn title_line(app: &App) -> String {
+    let what = match &app.screen {
+        Screen::Elicit => match &app.query {
+            Some(q) => format!("query {} of {}", q.index, app.total),
+            None => "preparing the first query".to_string(),
+        },
+        Screen::Likert(i) => format!("rating {} of {}", i + 1, app.likert.len()),
+        Screen::Summary => "summary".to_string(),
+    };
+    format!(" drivepref -- {what}")
+}
+
+fn footer_line(app: &App) -> Line<'static> {
+    let mut spans = Vec::new();
+    for (k, what) in app.footer_keys() {
+        spans.push(Span::styled(format!(" {k}"), bold(app)));
+        spans.push(Span::raw(format!(" {what} ")));
+    }
+    Line::from(spans)
+}
+
+/// Borders drawn with plain ASCII, so every screen works on any terminal and in a log.
+pub const ASCII_BORDER: border::Set = border::Set {
+    top_left: "+",
+    top_right: "+",
+    bottom_left: "+",
+    bottom_right: "+",
+    vertical_left: "|",
+    vertical_right: "|",
+    horizontal_top: "-",
+    horizontal_bottom: "-",
+};
+
+fn block(title: &str) -> Block<'static> {
+    Block::default()
+        .borders(Borders::ALL)
+        .border_set(ASCII_BORDER)
+        .title(format!(" {title} "))
+}
+
+fn draw_elicit(app: &App, frame: &mut Frame, area: Rect) {
+    let side_w = if area.width >= 110 { 36 } else { 28 };
+    let [a_area, b_area, side] = Layout::horizontal([
+        Constraint::Fill(1),
+        Constraint::Fill(1),
+        Constraint::Length(side_w),
+    ])
+    .areas(area);
+    let road = Road::default();
+    match &app.query {
+        Some(q) => {
+            let range = y_range(&[&q.a, &q.b, &q.other]);
+            for (title, human, pane) in [("A", &q.a, a_area), ("B", &q.b, b_area)] {
+                draw_plot_pane(app, frame, pane, title, &road, human, &q.other, range);
+            }
+        }
+        None => {
+            for (title, pane) in [("A", a_area), ("B", b_area)] {
+                frame.render_widget(Paragraph::new("synthesizing...").block(block(title)), pane);
+            }
+        }
+    }
+    draw_side(app, frame, side);
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_plot_pane(
+    app: &App,
+    frame: &mut Frame,
+    pane: Rect,
+    title: &str,
+    road: &Road,
+    human: &crate::world::Trajectory,
+    other: &crate::world::Trajectory,
+    range: (f64, f64),
+) {
+    let b = block(title);
+    let inner = b.inner(pane);
+    frame.render_widget(b, pane);
+    let [plot, legend] = Layout::vertical([Constraint::Min(3), Constraint::Length(1)]).areas(inner);
+    frame.render_widget(
+        LanePlot {
+            road,
+            human,
+            other,
+            step: app.playback.step,
+            y_range: range,
+            braille: app.plot == crate::config::PlotStyle::Braille,
+            color: app.color,
+        },
+        plot,
+    );
+    let t = app.playback.step as f64 * 0.2;
+    let state = if app.playback.playing { ">" } else { " " };
+    frame.render_widget(
+        Paragraph::new(format!("o you r other {state}t={t:.1}s")),
+        legend,
+    );
+}
+
+/// A signed bar of a weight in [−1, 1]: centre `|`, mean `=`, spread `.`.
+pub fn weight_bar(mean: f64, sd: f64, width: usize) -> String {
+    let half = (width / 2) as f64;
+    let pos = |v: f64| (half + half * v.clamp(-1.0, 1.0)).round() as usize;
+    let (m, lo, hi) = (pos(mean), pos(mean - sd), pos(mean + sd));
+    let centre = width / 2;
+    (0..width)
+        .map(|i| {
+            let filled = (i >= m.min(centre) && i <= m.max(centre)) && i != centre;
+            if i == centre {
+                '|'
+            } else if filled {
+                '='
+            } else if i >= lo && i <= hi {
+                '.'
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
+
+/// Plain words for how A and B differ, from the two largest entries of ψ = Φ(A) − Φ(B).
+pub fn describe_difference(psi: &Weights) -> String {
+    let mut idx: Vec<usize> = (0..W_DIM).collect();
+    idx.sort_by(|a, b| psi[*b].abs().total_cmp(&psi[*a].abs()));
+    let phrase = |i: usize| -> Option<String> {
+        let v = psi[i];
+        if v.abs() < 0.05 {
+            return None;
+        }
+        let (more, less) = if v > 0.0 { ("A", "B") } else { ("B", "A") };
+        Some(match i {
+            0 => format!("{more} gets nearer the road edge"),
+            1 => format!("{more} keeps to a lane centre"),
+            2 => format!("{less} keeps closer to the speed limit"),
+            3 => format!("{more} points along the road"),
+            _ => format!("{more} gets closer to the other car"),
+        })
+    };
+    let parts: Vec<String> = idx.iter().take(2).filter_map(|i| phrase(*i)).collect();
+    if parts.is_empty() {
+        "A and B are almost the same.".to_string()
+    } else {
+        format!("{}.", parts.join("; "))
+    }
+}
+
+fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
+    let b = block("your reward so far");
+    let inner = b.inner(area);
+    frame.render_widget(b, area);
+    let bar_w = if inner.width >= 34 { 15 } else { 9 };
+    let mut lines: Vec<Line> = Vec::new();
+    if let Some(q) = &app.query {
+        for i in 0..W_DIM {
+            let name: String = FEATURE_NAMES[i].chars().take(10).collect();
+            lines.push(Line::raw(format!(
+                "{name:<10} {} {:+.2}",
+                weight_bar(q.mean[i], q.sd[i], bar_w),
+                q.mean[i]
+            )));
+        }
+        lines.push(Line::raw("(= mean, . spread)"));
+        lines.push(Line::raw(""));
+        lines.push(Line::raw(format!(
+            "A vs B: {}",
+            describe_difference(&q.query.psi)
+        )));
+        lines.push(Line::raw(""));
+    }
+    if app.thinking {
+        lines.push(Line::styled(
+            "thinking: synthesizing the next query...",
+            bold(app),
+        ));
+    } else if let Some(q) = &app.query {
+        lines.push(Line::raw(format!("query ready ({:.0} ms)", q.synth_ms)));
+    }
+    if !app.status.is_empty() {
+        lines.push(Line::raw(app.status.clone()));
+    }
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
+}
+
+fn draw_likert(app: &App, frame: &mut Frame, area: Rect, i: usize) {
+    let Some(item) = app.likert.get(i) else {
+        return;
+    };
+    let [plot_area, side] =
+        Layout::horizontal([Constraint::Fill(1), Constraint::Fill(1)]).areas(area);
+    let road = Road::default();
+    let range = y_range(&[&item.human, &item.other]);
+    draw_plot_pane(
+        app,
+        frame,
+        plot_area,
+        "how the car drives",
+        &road,
+        &item.human,
+        &item.other,
+        range,
+    );
+    let b = block("rate it");
+    let inner = b.inner(side);
+    frame.render_widget(b, side);
+    let mut lines = vec![
+        Line::styled(format!("scenario: {}", item.scenario.name), bold(app)),
+        Line::raw(item.scenario.description.clone()),
+        Line::raw(""),
+        Line::raw("How closely does this drive the way you want a car to drive?"),
+        Line::raw(""),
+        Line::raw("1 = not at all ... 7 = exactly"),
+        Line::raw(""),
+    ];
+    let scale: String = (1..=7)
+        .map(|k| {
+            if app.ratings.get(i).copied().flatten() == Some(k) {
+                format!("[{k}]")
+            } else {
+                format!(" {k} ")
+            }
+        })
+        .collect();
+    lines.push(Line::raw(scale));
+    lines.push(Line::raw(""));
+    lines.push(Line::raw(format!(
+        "{} of {} rated. The order is random and the source of",
+        app.ratings.iter().filter(|r| r.is_some()).count(),
+        app.likert.len()
+    )));
+    lines.push(Line::raw("each trajectory is hidden until the end."));
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
+}
+
+fn draw_summary(app: &App, frame: &mut Frame, area: Rect) {
+    let b = block("how you rated the learned reward");
+    let inner = b.inner(area);
+    frame.render_widget(b, area);
+    let summary = app.summary.clone().unwrap_or_else(|| app.summarize());
+    let bar_w = usize::from(inner.width.saturating_sub(40)).clamp(7, 49);
+    let mut lines = vec![Line::raw("Mean rating (1-7) per condition:"), Line::raw("")];
+    for (c, mean, n) in &summary.means {
+        let filled = if mean.is_finite() {
+            ((mean / 7.0) * bar_w as f64).round() as usize
+        } else {
+            0
+        };
+        let bar: String = "#".repeat(filled.min(bar_w)) + &".".repeat(bar_w - filled.min(bar_w));
+        let label = match c {
+            Condition::Learned => "w*  learned",
+            Condition::Slight => "w1  slight perturbation",
+            Condition::Large => "w2  large perturbation",
+        };
+        let mean_txt = if mean.is_finite() {
+            format!("{mean:.2}")
+        } else {
+            "-".into()
+        };
+        lines.push(Line::raw(format!("{label:<24} {bar} {mean_txt} (n={n})")));
+    }
+    lines.push(Line::raw(""));
+    lines.push(Line::raw(match summary.anova {
+        Some((f, d1, d2, p)) => {
+            format!("One-way ANOVA of rating on condition: F({d1}, {d2}) = {f:.2}, p = {p:.4}")
+        }
+        None => "One-way ANOVA: not enough ratings.".to_string(),
+    }));
+    lines.push(Line::raw(""));
+    if let Some(p) = &app.session_path {
+        lines.push(Line::raw(format!("Everything is saved in {p}.")));
+        lines.push(Line::raw(format!(
+            "`drivepref export {p}` prints the learned weights."
+        )));
+    }
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
+}
+
+fn centered(area: Rect, w: u16, h: u16) -> Rect {
+    let w = w.min(area.width);
+    let h = h.min(area.height);
+    Rect {
+        x: area.x + (area.width - w) / 2,
+        y: area.y + (area.height - h) / 2,
+        width: w,
+        height: h,
+    }
+}
+
+/// Every key, for the help overlay.
+pub const HELP: [(&str, &str); 10] = [
+    ("a", "A is better (elicitation)"),
+    ("b", "B is better (elicitation)"),
+    ("u", "undo the last answer (it is asked again)"),
+    ("1-7", "rate a trajectory (Likert phase)"),
+    ("space", "play / pause the 5 steps"),
+    ("<- ->", "step back / forward in time"),
+    ("?", "show / hide this help"),
+    ("q, esc", "quit (asks first; nothing is lost)"),
+    ("ctrl-c", "quit at once (nothing is lost)"),
+    ("y / n", "confirm / cancel quitting"),
+];
+
+fn draw_help(_app: &App, frame: &mut Frame, area: Rect) {
+    let r = centered(area, 60, HELP.len() as u16 + 7);
+    frame.render_widget(Clear, r);
+    let mut lines = vec![
+        Line::raw("Which of the two trajectories, A or B, drives more"),
+        Line::raw("the way you want a car to drive?"),
+        Line::raw("o is your car, r the other car, * where they start."),
+        Line::raw(""),
+    ];
+    for (k, what) in HELP {
+        lines.push(Line::raw(format!("  {k:<8} {what}")));
+    }
+    frame.render_widget(Paragraph::new(lines).block(block("help")), r);
+}
+
+fn draw_confirm(app: &App, frame: &mut Frame, area: Rect) {
+    let r = centered(area, 56, 6);
+    frame.render_widget(Clear, r);
+    let saved = match &app.session_path {
+        Some(p) => format!("Every answer is saved in {p}."),
+        None => "Every answer so far is kept.".to_string(),
+    };
+    let lines = vec![
+        Line::raw("Quit drivepref?"),
+        Line::raw(saved),
+        Line::raw("y quits, n goes back."),
+    ];
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(block("quit")),
+        r,
+    );
+}

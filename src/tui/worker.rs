@@ -1,0 +1,241 @@
+//! The engine side of the TUI: an [`EngineTask`] that answers [`Request`]s with [`Reply`]s,
+//! run on its own thread by [`Worker`] so the screen never freezes, or called inline by tests.
+
+use crate::elicit::Elicitation;
+use crate::likert::{Condition, LikertItem, build_items};
+use crate::query::Query;
+use crate::reward::{Answer, Weights};
+use crate::session::{Event, LikertRecord, QueryRecord, SessionLog};
+use crate::world::Trajectory;
+use crate::world::scenario::NamedScenario;
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::thread::JoinHandle;
+
+/// A query ready to be shown, with what the screen needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QueryView {
+    /// 1-based query number.
+    pub index: usize,
+    pub query: Query,
+    pub other: Trajectory,
+    pub a: Trajectory,
+    pub b: Trajectory,
+    /// Posterior mean and spread of each weight, before this query's answer.
+    pub mean: Weights,
+    pub sd: Weights,
+    /// Sampling + synthesis time of this query, ms.
+    pub synth_ms: f64,
+}
+
+/// What the screen asks of the engine.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Request {
+    /// Show the first (or next) query.
+    Start,
+    Answer {
+        answer: Answer,
+        response_ms: f64,
+    },
+    Undo,
+    /// Record a Likert rating of item `index`.
+    Rate {
+        index: usize,
+        rating: u8,
+        response_ms: f64,
+    },
+    /// The summary is on screen: record the end of the session.
+    Finish,
+}
+
+/// What the engine says back.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reply {
+    Query(Box<QueryView>),
+    /// All answers given: the Likert items, in blinded order.
+    Likert(Vec<LikertItem>),
+    Recorded,
+    /// Nothing to undo.
+    NothingToUndo,
+    /// Writing the journal failed: nothing more can be kept.
+    Failed(String),
+}
+
+/// The engine, the journal and the session's plan.
+pub struct EngineTask {
+    pub engine: Elicitation,
+    pub log: Box<dyn SessionLog + Send>,
+    pub total: usize,
+    pub scenarios: Vec<NamedScenario>,
+    likert: Vec<LikertItem>,
+    /// The query the journal holds unanswered (a resumed session): not recorded twice.
+    already_shown: Option<Query>,
+}
+
+impl EngineTask {
+    pub fn new(
+        engine: Elicitation,
+        log: Box<dyn SessionLog + Send>,
+        total: usize,
+        scenarios: Vec<NamedScenario>,
+        already_shown: Option<Query>,
+    ) -> Self {
+        EngineTask {
+            engine,
+            log,
+            total,
+            scenarios,
+            likert: Vec::new(),
+            already_shown,
+        }
+    }
+
+    fn record(&mut self, e: &Event) -> Result<(), Reply> {
+        self.log
+            .record(e)
+            .map_err(|err| Reply::Failed(format!("cannot write the session journal: {err}")))
+    }
+
+    /// The next query, or the Likert items once every answer is in.
+    fn next(&mut self) -> Result<Reply, Reply> {
+        if self.engine.answers() >= self.total {
+            self.record(&Event::Phase {
+                phase: "likert".into(),
+            })?;
+            let cfg = self.engine.config().clone();
+            let learned = self.engine.samples().mean();
+            self.likert = build_items(
+                &cfg.world,
+                &cfg.bounds,
+                &self.scenarios,
+                &learned,
+                cfg.seed,
+                &cfg.synthesis.planner,
+            );
+            return Ok(Reply::Likert(self.likert.clone()));
+        }
+        let index = self.engine.answers() + 1;
+        let mean = self.engine.samples().mean();
+        let sd = self.engine.samples().sd();
+        let query = self.engine.next_query().clone();
+        let timing = self.engine.timing();
+        if self.already_shown.take().as_ref() != Some(&query) {
+            self.record(&Event::Query(QueryRecord {
+                index,
+                query: query.clone(),
+                sample_ms: timing.sample_ms,
+                generate_ms: timing.generate_ms,
+            }))?;
+        }
+        let world = &self.engine.config().world;
+        let scenario = query.scenario();
+        Ok(Reply::Query(Box::new(QueryView {
+            index,
+            other: scenario.other_trajectory(world),
+            a: scenario.human_trajectory(world, &query.controls_a()),
+            b: scenario.human_trajectory(world, &query.controls_b()),
+            query,
+            mean,
+            sd,
+            synth_ms: timing.total_ms(),
+        })))
+    }
+
+    /// Handle one request.
+    pub fn handle(&mut self, request: Request) -> Reply {
+        let result = match request {
+            Request::Start => self.next(),
+            Request::Answer {
+                answer,
+                response_ms,
+            } => {
+                let index = self.engine.answers() + 1;
+                self.engine.answer(answer);
+                let mean = self.engine.samples().mean();
+                self.record(&Event::Answer {
+                    index,
+                    answer,
+                    response_ms,
+                    posterior_mean: mean,
+                    m: None,
+                })
+                .and_then(|_| self.next())
+            }
+            Request::Undo => {
+                let index = self.engine.answers();
+                if self.engine.undo().is_none() {
+                    return Reply::NothingToUndo;
+                }
+                self.record(&Event::Undo { index })
+                    .and_then(|_| self.next())
+            }
+            Request::Rate {
+                index,
+                rating,
+                response_ms,
+            } => match self.likert.get(index) {
+                Some(item) => {
+                    let rec = LikertRecord {
+                        scenario: item.scenario.name.clone(),
+                        condition: item.condition.name().into(),
+                        weights: item.weights,
+                        rating,
+                        response_ms,
+                    };
+                    self.record(&Event::Likert(rec)).map(|_| Reply::Recorded)
+                }
+                None => Ok(Reply::Recorded),
+            },
+            Request::Finish => self
+                .record(&Event::Phase {
+                    phase: "summary".into(),
+                })
+                .and_then(|_| {
+                    self.record(&Event::End {
+                        answers: self.engine.answers(),
+                    })
+                })
+                .map(|_| Reply::Recorded),
+        };
+        result.unwrap_or_else(|e| e)
+    }
+}
+
+/// An [`EngineTask`] on its own thread.
+pub struct Worker {
+    pub requests: Sender<Request>,
+    pub replies: Receiver<Reply>,
+    handle: Option<JoinHandle<()>>,
+}
+
+impl Worker {
+    pub fn spawn(mut task: EngineTask) -> Self {
+        let (req_tx, req_rx) = channel::<Request>();
+        let (rep_tx, rep_rx) = channel::<Reply>();
+        let handle = std::thread::spawn(move || {
+            for r in req_rx {
+                if rep_tx.send(task.handle(r)).is_err() {
+                    break;
+                }
+            }
+        });
+        Worker {
+            requests: req_tx,
+            replies: rep_rx,
+            handle: Some(handle),
+        }
+    }
+
+    /// Stop taking requests; wait for the one in progress (its journal line is then complete).
+    pub fn shutdown(mut self) {
+        let (dead, _) = channel();
+        self.requests = dead;
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+/// The label of a condition for the summary.
+pub fn condition_label(c: Condition) -> &'static str {
+    c.describe()
+}

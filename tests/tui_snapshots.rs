@@ -1,0 +1,195 @@
+//! Snapshots of the real app state, driven by key events, drawn into ratatui's TestBackend.
+
+use drivepref::config::PlotStyle;
+use drivepref::elicit::{Elicitation, EngineConfig};
+use drivepref::session::NullLog;
+use drivepref::tui::app::{App, Message, Screen};
+use drivepref::tui::view::draw;
+use drivepref::tui::worker::{EngineTask, Reply, Request};
+use drivepref::world::scenario_file::builtin_scenarios;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyEventState, KeyModifiers};
+
+/// The app and its engine, stepped synchronously (the worker thread's own handler).
+struct Harness {
+    app: App,
+    task: EngineTask,
+}
+
+impl Harness {
+    fn new(total: usize) -> Self {
+        let cfg = EngineConfig {
+            seed: 7,
+            ..EngineConfig::default()
+        };
+        let task = EngineTask::new(
+            Elicitation::new(cfg),
+            Box::new(NullLog),
+            total,
+            builtin_scenarios(),
+            None,
+        );
+        let app = App::new(
+            total,
+            PlotStyle::Ascii,
+            false,
+            Some("sessions/demo.jsonl".into()),
+        );
+        let mut h = Harness { app, task };
+        h.send(vec![Request::Start]);
+        h
+    }
+
+    fn send(&mut self, requests: Vec<Request>) {
+        for r in requests {
+            let reply = match self.task.handle(r) {
+                // Timings are not part of a snapshot.
+                Reply::Query(mut q) => {
+                    q.synth_ms = 0.0;
+                    Reply::Query(q)
+                }
+                other => other,
+            };
+            let more = self.app.update(Message::Engine(reply));
+            assert!(more.is_empty());
+        }
+    }
+
+    fn key(&mut self, code: KeyCode) {
+        let ev = KeyEvent {
+            code,
+            modifiers: KeyModifiers::NONE,
+            kind: KeyEventKind::Press,
+            state: KeyEventState::NONE,
+        };
+        let requests = self.app.update(Message::Key(ev));
+        self.send(requests);
+    }
+
+    fn screen(&self, w: u16, h: u16) -> String {
+        let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
+        t.draw(|f| draw(&self.app, f)).expect("draw");
+        let buf = t.backend().buffer().clone();
+        (0..h)
+            .map(|y| {
+                (0..w)
+                    .map(|x| buf[(x, y)].symbol().to_string())
+                    .collect::<String>()
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+}
+
+#[test]
+fn elicitation_screen() {
+    let mut h = Harness::new(20);
+    h.key(KeyCode::Char('a'));
+    let second = h.app.query.clone();
+    h.key(KeyCode::Char('b'));
+    assert_eq!(h.app.query.as_ref().map(|q| q.index), Some(3));
+    for (w, ht) in [(80, 24), (120, 40)] {
+        let s = h.screen(w, ht);
+        assert!(s.is_ascii(), "the ASCII screen holds only ASCII");
+        assert!(s.contains("query 3 of 20"));
+        insta::assert_snapshot!(format!("elicitation_{w}x{ht}"), s);
+    }
+    // Undo goes back to query 2, identical to the one shown before.
+    h.key(KeyCode::Char('u'));
+    assert_eq!(h.app.query, second);
+    assert!(h.screen(80, 24).contains("query 2 of 20"));
+}
+
+#[test]
+fn playback_steps_through_time() {
+    let mut h = Harness::new(20);
+    h.key(KeyCode::Left);
+    h.key(KeyCode::Left);
+    assert_eq!(h.app.playback.step, 3);
+    assert!(h.screen(80, 24).contains("t=0.6s"));
+    h.key(KeyCode::Char(' '));
+    assert!(h.app.playback.playing);
+    for _ in 0..5 {
+        h.app.update(Message::Tick);
+    }
+    assert_eq!(h.app.playback.step, 5);
+}
+
+#[test]
+fn help_overlay() {
+    let mut h = Harness::new(20);
+    h.key(KeyCode::Char('?'));
+    for (w, ht) in [(80, 24), (120, 40)] {
+        insta::assert_snapshot!(format!("help_{w}x{ht}"), h.screen(w, ht));
+    }
+    // Keys other than closing do nothing while help is open.
+    h.key(KeyCode::Char('a'));
+    assert_eq!(h.app.query.as_ref().map(|q| q.index), Some(1));
+    h.key(KeyCode::Esc);
+    assert!(h.screen(80, 24).contains("query 1 of 20"));
+}
+
+#[test]
+fn likert_and_summary_screens() {
+    let mut h = Harness::new(2);
+    h.key(KeyCode::Char('a'));
+    h.key(KeyCode::Char('b'));
+    assert_eq!(h.app.screen, Screen::Likert(0));
+    for (w, ht) in [(80, 24), (120, 40)] {
+        insta::assert_snapshot!(format!("likert_{w}x{ht}"), h.screen(w, ht));
+    }
+    let n = h.app.likert.len();
+    assert_eq!(n, 30);
+    // Rate the learned trajectories 7, the slight perturbations 5, the large ones 2..3.
+    for i in 0..n {
+        let rating = match h.app.likert[i].condition {
+            drivepref::likert::Condition::Learned => '7',
+            drivepref::likert::Condition::Slight => '5',
+            drivepref::likert::Condition::Large => {
+                if i % 2 == 0 {
+                    '2'
+                } else {
+                    '3'
+                }
+            }
+        };
+        h.key(KeyCode::Char('9')); // not a rating: ignored
+        assert_eq!(h.app.screen, Screen::Likert(i));
+        h.key(KeyCode::Char(rating));
+    }
+    assert_eq!(h.app.screen, Screen::Summary);
+    let s = h.screen(80, 24);
+    assert!(s.contains("F(2, 27)"), "{s}");
+    for (w, ht) in [(80, 24), (120, 40)] {
+        insta::assert_snapshot!(format!("summary_{w}x{ht}"), h.screen(w, ht));
+    }
+}
+
+#[test]
+fn too_small_says_how_large() {
+    let h = Harness::new(20);
+    let s = h.screen(60, 20);
+    assert!(s.contains("at least 80x24"), "{s}");
+    assert!(s.contains("60x20"), "{s}");
+}
+
+#[test]
+fn quit_asks_first_and_keys_act_on_press_only() {
+    let mut h = Harness::new(20);
+    let release = KeyEvent {
+        code: KeyCode::Char('a'),
+        modifiers: KeyModifiers::NONE,
+        kind: KeyEventKind::Release,
+        state: KeyEventState::NONE,
+    };
+    assert!(h.app.update(Message::Key(release)).is_empty());
+    h.key(KeyCode::Char('q'));
+    assert!(!h.app.quit);
+    assert!(h.screen(80, 24).contains("Quit drivepref?"));
+    h.key(KeyCode::Char('n'));
+    assert!(!h.app.quit);
+    h.key(KeyCode::Char('q'));
+    h.key(KeyCode::Char('y'));
+    assert!(h.app.quit);
+}
