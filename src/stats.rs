@@ -87,18 +87,18 @@ mod anova_tests {
 
     #[test]
     fn anova_by_hand() {
-        // Groups {1,2,3}, {4,5,6}, {7,8,9}: grand mean 5; SSB = 3·(4+0+4) = 24, SSW = 6;
-        // F = (24/2)/(6/6) = 12; p = P(F(2,6) > 12) = (1 + 12·2/6)^(−3) = 5^(−3)·... for
-        // df1 = 2 the tail is (1 + df1·F/df2)^(−df2/2) = (1 + 4)^(−3) = 0.008.
+        // Groups {1,2,3}, {4,5,6}, {7,8,9}: means 2, 5, 8, grand mean 5; SSB = 3·(9+0+9) = 54,
+        // SSW = 2+2+2 = 6; F = (54/2)/(6/6) = 27. For df1 = 2 the upper tail of F(2, df2) is
+        // (1 + df1·F/df2)^(−df2/2) = (1 + 9)^(−3) = 0.001.
         let g = vec![
             vec![1.0, 2.0, 3.0],
             vec![4.0, 5.0, 6.0],
             vec![7.0, 8.0, 9.0],
         ];
         let (f, d1, d2, p) = one_way_anova(&g).expect("defined");
-        assert!((f - 12.0).abs() < 1e-12);
+        assert!((f - 27.0).abs() < 1e-12);
         assert_eq!((d1, d2), (2, 6));
-        assert!((p - 0.008).abs() < 1e-9, "{p}");
+        assert!((p - 0.001).abs() < 1e-9, "{p}");
         assert!(one_way_anova(&[vec![1.0]]).is_none());
     }
 }

@@ -50,7 +50,7 @@ mod tests {
     #[test]
     fn utc_by_hand() {
         assert_eq!(super::utc_from_unix(0), "1970-01-01T00:00:00Z");
-        assert_eq!(super::utc_from_unix(1_798_000_000), "2026-12-23T08:26:40Z");
+        assert_eq!(super::utc_from_unix(1_798_000_000), "2026-12-23T04:26:40Z");
         assert_eq!(super::utc_from_unix(951_782_400), "2000-02-29T00:00:00Z");
     }
 }
