@@ -29,17 +29,39 @@ pub struct JournalWriter {
 }
 
 impl JournalWriter {
-    /// Create a new journal (refusing to overwrite one) and write its header.
+    /// Create a new journal (refusing to overwrite one) and write its header. The header is
+    /// written to a temporary file that is then renamed: the journal either does not exist or
+    /// starts with a whole header.
     pub fn create(path: &Path, header: &Header) -> io::Result<Self> {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+        if let Some(dir) = dir {
             std::fs::create_dir_all(dir)?;
         }
-        let file = OpenOptions::new().write(true).create_new(true).open(path)?;
+        if path.exists() {
+            return Err(io::Error::new(
+                io::ErrorKind::AlreadyExists,
+                "journal exists",
+            ));
+        }
+        let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
+        tmp_name.push(format!(".{}.tmp", std::process::id()));
+        let tmp = path.with_file_name(tmp_name);
+        let file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
         let mut w = JournalWriter {
             file,
             path: path.to_path_buf(),
         };
-        w.append(header)?;
+        let written = w.append(header).and_then(|_| {
+            // A hard link fails if `path` appeared meanwhile, unlike a rename.
+            std::fs::hard_link(&tmp, path)
+        });
+        let _ = std::fs::remove_file(&tmp);
+        written?;
+        if let Some(dir) = dir {
+            if let Ok(d) = File::open(dir) {
+                let _ = d.sync_all();
+            }
+        }
         Ok(w)
     }
 
