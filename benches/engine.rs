@@ -106,6 +106,47 @@ fn benches(c: &mut Criterion) {
 criterion_group! {
     name = engine;
     config = Criterion::default().sample_size(30);
-    targets = benches
+    targets = benches, tui_latency
 }
 criterion_main!(engine);
+
+/// The TUI's path from an answer key to the next query on screen: the worker's handler for
+/// `Request::Answer` (record, update, resample, synthesize, record), after 10 answers.
+fn tui_latency(c: &mut Criterion) {
+    use criterion::BatchSize;
+    use drivepref::reward::Answer;
+    use drivepref::tui::worker::{EngineTask, Request};
+    let mut e = Elicitation::new(EngineConfig::default());
+    let _ = oracle::run(
+        &mut e,
+        &Teacher::Ideal,
+        &PAPER_W_TRUE,
+        10,
+        &mut drivepref::session::NullLog,
+        None,
+        |_, _| {},
+    );
+    let history: Vec<_> = e.history().map(|(q, a)| (q.clone(), a)).collect();
+    c.bench_function("tui/answer key to next query (after 10 answers)", |b| {
+        b.iter_batched_ref(
+            || {
+                let mut t = EngineTask::new(
+                    Elicitation::with_history(EngineConfig::default(), &history),
+                    Box::new(drivepref::session::NullLog),
+                    20,
+                    Vec::new(),
+                    None,
+                );
+                t.handle(Request::Start);
+                t
+            },
+            |t| {
+                black_box(t.handle(Request::Answer {
+                    answer: Answer::A,
+                    response_ms: 0.0,
+                }))
+            },
+            BatchSize::PerIteration,
+        )
+    });
+}

@@ -196,8 +196,7 @@ fn export_of_a_replayed_session_matches_the_live_posterior() {
     assert!(o.status.success());
     let live = events(&p)
         .into_iter()
-        .filter(|e| e["type"] == "answer")
-        .last()
+        .rfind(|e| e["type"] == "answer")
         .expect("an answer")["posterior_mean"]
         .clone();
     let e = run(&["export", p.to_str().expect("utf-8"), "--format", "json"]);

@@ -141,15 +141,18 @@ pub fn resume(args: &ResumeArgs) -> Result<i32, CliError> {
     Ok(0)
 }
 
-/// The replay viewer (for now: the text listing, until the viewer lands).
+/// The replay viewer: ←/→ step through the answered queries.
 pub fn replay_viewer(
-    _source: &str,
+    source: &str,
     journal: &drivepref::session::Journal,
-    rebuilt: &replay::Rebuilt,
+    _rebuilt: &replay::Rebuilt,
 ) -> Result<i32, CliError> {
-    let _ = (journal, rebuilt);
-    Err(CliError::Input(InputError::new(
-        "command line",
-        "the replay viewer is not built yet; use `drivepref replay PATH --text` or `--verify`",
-    )))
+    let cfg = replay::header_config(source, &journal.header)?;
+    let view = drivepref::tui::replay::ReplayView::from_journal(
+        &cfg.engine.world,
+        journal,
+        source.to_string(),
+    );
+    drivepref::tui::replay::run(view).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
+    Ok(0)
 }

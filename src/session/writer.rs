@@ -57,10 +57,10 @@ impl JournalWriter {
         });
         let _ = std::fs::remove_file(&tmp);
         written?;
-        if let Some(dir) = dir {
-            if let Ok(d) = File::open(dir) {
-                let _ = d.sync_all();
-            }
+        if let Some(dir) = dir
+            && let Ok(d) = File::open(dir)
+        {
+            let _ = d.sync_all();
         }
         Ok(w)
     }

@@ -6,6 +6,7 @@
 
 pub mod app;
 pub mod lane_plot;
+pub mod replay;
 pub mod view;
 pub mod worker;
 
