@@ -132,15 +132,14 @@ mod tests {
         assert!(ux != uy && ux != uz && uy != uz);
     }
 
+    /// The first output of the (seed 1, Sampler, 0) stream on the machine it was written on.
+    const PINNED_FIRST_DRAW: u64 = 0x7aed_e975_42ba_50ee;
+
     #[test]
     fn pinned_first_draws() {
         // Pins the generator: if this changes, old sessions no longer replay.
-        let mut s = Stream::new(1, Purpose::Sampler, 0);
-        let first = s.inner.clone().next_u64();
-        let again = Stream::new(1, Purpose::Sampler, 0).inner.next_u64();
-        assert_eq!(first, again);
-        let u = s.uniform();
-        assert!((0.0..1.0).contains(&u));
+        let first = Stream::new(1, Purpose::Sampler, 0).inner.next_u64();
+        assert_eq!(first, PINNED_FIRST_DRAW);
     }
 
     #[test]
