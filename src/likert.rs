@@ -31,14 +31,6 @@ impl Condition {
         }
     }
 
-    pub fn describe(self) -> &'static str {
-        match self {
-            Condition::Learned => "learned w*",
-            Condition::Slight => "w1, slightly perturbed",
-            Condition::Large => "w2, strongly perturbed",
-        }
-    }
-
     /// Standard deviation of the perturbation, as a multiple of ‖w*‖.
     pub fn noise_scale(self) -> f64 {
         match self {

@@ -95,42 +95,31 @@ pub struct Resumed {
 /// Read a journal, rebuild its posterior, and reopen it for appending. `mode` is the mode the
 /// journal must have been written in (`oracle` or `run`).
 pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, InputError> {
-    use drivepref::session::{JournalWriter, read_journal, replay};
     let shown = path.display().to_string();
-    let journal = read_journal(path)?;
-    if let Some(line) = journal.torn_line {
-        eprintln!("warning: {shown}:{line}: torn last line (an interrupted write) ignored");
-    }
-    if journal.header.mode != mode {
+    let opened = open_readonly(path)?;
+    if opened.journal.header.mode != mode {
         return Err(InputError::new(
             &shown,
             format!(
                 "was written by `drivepref {}`, not `{mode}`",
-                journal.header.mode
+                opened.journal.header.mode
             ),
         )
         .at_line(1));
     }
-    let config = replay::header_config(&shown, &journal.header)?;
-    let rebuilt = replay::rebuild(&shown, &journal)?;
-    if rebuilt.ended {
+    if opened.rebuilt.ended {
         return Err(InputError::new(
             &shown,
             "this session has ended; nothing to resume",
         ));
     }
-    let engine = drivepref::elicit::Elicitation::with_reference_and_history(
-        config.engine.clone(),
-        &replay::reference_of(&journal.header),
-        &rebuilt.history,
-    );
-    let writer = JournalWriter::reopen(path, journal.valid_len)
+    let writer = drivepref::session::JournalWriter::reopen(path, opened.journal.valid_len)
         .map_err(|e| InputError::new(&shown, format!("cannot append: {e}")))?;
     Ok(Resumed {
-        config,
-        engine,
+        config: opened.config,
+        engine: opened.engine,
         writer,
-        pending: rebuilt.pending,
+        pending: opened.rebuilt.pending,
     })
 }
 
@@ -149,18 +138,31 @@ pub fn weights_from_export(path: &std::path::Path) -> Result<drivepref::reward::
 
 /// A journal read and rebuilt (not opened for writing).
 pub struct Opened {
+    pub config: ValidConfig,
     pub engine: drivepref::elicit::Elicitation,
     pub rebuilt: drivepref::session::replay::Rebuilt,
+    pub journal: drivepref::session::Journal,
+}
+
+/// Read a journal, saying on stderr if a torn last line was ignored.
+pub fn read_journal_reporting(
+    path: &std::path::Path,
+) -> Result<drivepref::session::Journal, InputError> {
+    let journal = drivepref::session::read_journal(path)?;
+    if let Some(line) = journal.torn_line {
+        eprintln!(
+            "warning: {}:{line}: torn last line (an interrupted write) ignored",
+            path.display()
+        );
+    }
+    Ok(journal)
 }
 
 /// Read a journal and rebuild its final posterior.
 pub fn open_readonly(path: &std::path::Path) -> Result<Opened, InputError> {
-    use drivepref::session::{read_journal, replay};
+    use drivepref::session::replay;
     let shown = path.display().to_string();
-    let journal = read_journal(path)?;
-    if let Some(line) = journal.torn_line {
-        eprintln!("warning: {shown}:{line}: torn last line (an interrupted write) ignored");
-    }
+    let journal = read_journal_reporting(path)?;
     let config = replay::header_config(&shown, &journal.header)?;
     let rebuilt = replay::rebuild(&shown, &journal)?;
     let engine = drivepref::elicit::Elicitation::with_reference_and_history(
@@ -168,5 +170,10 @@ pub fn open_readonly(path: &std::path::Path) -> Result<Opened, InputError> {
         &replay::reference_of(&journal.header),
         &rebuilt.history,
     );
-    Ok(Opened { engine, rebuilt })
+    Ok(Opened {
+        config,
+        engine,
+        rebuilt,
+        journal,
+    })
 }

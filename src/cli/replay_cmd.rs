@@ -1,8 +1,9 @@
 //! `drivepref replay PATH [--verify]`: look at a recorded session, or check it.
 
 use super::CliError;
+use super::common::read_journal_reporting;
 use clap::Args;
-use drivepref::session::{read_journal, replay};
+use drivepref::session::replay;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -20,10 +21,7 @@ pub struct ReplayArgs {
 
 pub fn run(args: &ReplayArgs) -> Result<i32, CliError> {
     let shown = args.path.display().to_string();
-    let journal = read_journal(&args.path)?;
-    if let Some(line) = journal.torn_line {
-        eprintln!("warning: {shown}:{line}: torn last line (an interrupted write) ignored");
-    }
+    let journal = read_journal_reporting(&args.path)?;
     if args.verify {
         let (mismatches, n) = replay::verify(&shown, &journal)?;
         for m in &mismatches {

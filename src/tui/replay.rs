@@ -2,7 +2,7 @@
 //! answer and the posterior after it.
 
 use super::lane_plot::{LanePlot, y_range};
-use super::view::{ASCII_BORDER, MIN_HEIGHT, MIN_WIDTH, weight_bar};
+use super::view::{block, screen_areas, weight_bar};
 use crate::reward::{Answer, W_DIM, Weights};
 use crate::session::{Event, Journal};
 use crate::world::features::FEATURE_NAMES;
@@ -11,7 +11,7 @@ use ratatui::Frame;
 use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 use ratatui::layout::{Constraint, Layout};
 use ratatui::text::Line;
-use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
+use ratatui::widgets::Paragraph;
 use std::io;
 
 /// One answered query as recorded.
@@ -79,23 +79,9 @@ impl ReplayView {
 
     /// Draw the step shown (cannot change the model).
     pub fn draw(&self, frame: &mut Frame) {
-        let area = frame.area();
-        if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
-            frame.render_widget(
-                Paragraph::new(format!(
-                    "The terminal must be at least {MIN_WIDTH}x{MIN_HEIGHT}."
-                ))
-                .wrap(Wrap { trim: true }),
-                area,
-            );
+        let Some([title, body, footer]) = screen_areas(frame) else {
             return;
-        }
-        let [title, body, footer] = Layout::vertical([
-            Constraint::Length(1),
-            Constraint::Min(10),
-            Constraint::Length(1),
-        ])
-        .areas(area);
+        };
         let Some(s) = self.steps.get(self.current) else {
             frame.render_widget(Paragraph::new("This session holds no answers yet."), body);
             return;
@@ -120,10 +106,7 @@ impl ReplayView {
         for (name, human, pane, letter) in [("A", &s.a, pa, Answer::A), ("B", &s.b, pb, Answer::B)]
         {
             let chosen = if s.answer == letter { " (chosen)" } else { "" };
-            let b = Block::default()
-                .borders(Borders::ALL)
-                .border_set(ASCII_BORDER)
-                .title(format!(" {name}{chosen} "));
+            let b = block(&format!("{name}{chosen}"));
             let inner = b.inner(pane);
             frame.render_widget(b, pane);
             frame.render_widget(
@@ -139,10 +122,7 @@ impl ReplayView {
                 inner,
             );
         }
-        let b = Block::default()
-            .borders(Borders::ALL)
-            .border_set(ASCII_BORDER)
-            .title(" posterior after ");
+        let b = block("posterior after");
         let inner = b.inner(side);
         frame.render_widget(b, side);
         let mut lines = vec![

@@ -24,8 +24,9 @@ fn bold(app: &App) -> Style {
     }
 }
 
-/// Draw the whole screen.
-pub fn draw(app: &App, frame: &mut Frame) {
+/// The title line, body and footer of every screen; below the minimum size, draws how large the
+/// terminal must be instead and returns None.
+pub fn screen_areas(frame: &mut Frame) -> Option<[Rect; 3]> {
     let area = frame.area();
     if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
         let msg = format!(
@@ -34,14 +35,24 @@ pub fn draw(app: &App, frame: &mut Frame) {
             area.width, area.height
         );
         frame.render_widget(Paragraph::new(msg).wrap(Wrap { trim: true }), area);
-        return;
+        return None;
     }
-    let [title, body, footer] = Layout::vertical([
-        Constraint::Length(1),
-        Constraint::Min(10),
-        Constraint::Length(1),
-    ])
-    .areas(area);
+    Some(
+        Layout::vertical([
+            Constraint::Length(1),
+            Constraint::Min(10),
+            Constraint::Length(1),
+        ])
+        .areas(area),
+    )
+}
+
+/// Draw the whole screen.
+pub fn draw(app: &App, frame: &mut Frame) {
+    let area = frame.area();
+    let Some([title, body, footer]) = screen_areas(frame) else {
+        return;
+    };
     frame.render_widget(Paragraph::new(title_line(app)).style(bold(app)), title);
     match &app.screen {
         Screen::Elicit => draw_elicit(app, frame, body),
@@ -89,7 +100,8 @@ pub const ASCII_BORDER: border::Set = border::Set {
     horizontal_bottom: "-",
 };
 
-fn block(title: &str) -> Block<'static> {
+/// A bordered pane with a title, in ASCII.
+pub fn block(title: &str) -> Block<'static> {
     Block::default()
         .borders(Borders::ALL)
         .border_set(ASCII_BORDER)

@@ -2,7 +2,7 @@
 //! run on its own thread by [`Worker`] so the screen never freezes, or called inline by tests.
 
 use crate::elicit::Elicitation;
-use crate::likert::{Condition, LikertItem, build_items};
+use crate::likert::{LikertItem, build_items};
 use crate::query::Query;
 use crate::reward::{Answer, Weights};
 use crate::session::{Event, LikertRecord, QueryRecord, SessionLog};
@@ -233,9 +233,4 @@ impl Worker {
             let _ = h.join();
         }
     }
-}
-
-/// The label of a condition for the summary.
-pub fn condition_label(c: Condition) -> &'static str {
-    c.describe()
 }
