@@ -23,7 +23,7 @@ fn posterior_after(n: usize) -> Posterior {
         n,
         &mut drivepref::session::NullLog,
         None,
-        |_, _| {},
+        |_, _| std::ops::ControlFlow::Continue(()),
     );
     e.posterior().clone()
 }
@@ -34,15 +34,17 @@ fn benches(c: &mut Criterion) {
     for answers in [0usize, 50, 200] {
         let posterior = posterior_after(answers);
         let mut k = 0u64;
-        c.bench_function(
-            &format!("sampler/{answers}-answers (21k steps, M=2000)"),
-            |b| {
-                b.iter(|| {
-                    k += 1;
-                    black_box(sampler.sample(&posterior, &mut Stream::new(1, Purpose::Sampler, k)))
-                })
-            },
-        );
+        // Throughput in Metropolis steps, so criterion also prints steps per second.
+        let steps = cfg.sampler.burn_in + cfg.sampler.samples * cfg.sampler.thin;
+        let mut group = c.benchmark_group("sampler");
+        group.throughput(criterion::Throughput::Elements(steps as u64));
+        group.bench_function(format!("{answers}-answers (21k steps, M=2000)"), |b| {
+            b.iter(|| {
+                k += 1;
+                black_box(sampler.sample(&posterior, &mut Stream::new(1, Purpose::Sampler, k)))
+            })
+        });
+        group.finish();
         if answers == 50 {
             continue;
         }
@@ -124,7 +126,7 @@ fn tui_latency(c: &mut Criterion) {
         10,
         &mut drivepref::session::NullLog,
         None,
-        |_, _| {},
+        |_, _| std::ops::ControlFlow::Continue(()),
     );
     let history: Vec<_> = e.history().map(|(q, a)| (q.clone(), a)).collect();
     c.bench_function("tui/answer key to next query (after 10 answers)", |b| {

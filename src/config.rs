@@ -354,6 +354,7 @@ impl Config {
                     candidates: s.candidates,
                 },
                 method,
+                space: crate::query::QuerySpace::Trajectories,
                 seed: o.seed,
             },
             oracle: OracleConfig {

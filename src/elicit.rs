@@ -1,7 +1,9 @@
 //! The learning loop of Alg. 1 as a value you step: sample, generate a query, take an answer,
 //! update. Every face (TUI, headless oracle, replay, experiments) drives this one loop.
 
-use crate::query::{Context, Method, Query, QueryGenerator, SynthesisConfig, make_generator};
+use crate::query::{
+    Context, Method, Query, QueryGenerator, QuerySpace, SynthesisConfig, make_generator,
+};
 use crate::reward::{
     AdaptiveMetropolis, Answer, Comparison, Posterior, SamplerConfig, Samples, UpdateRule, Weights,
     alignment,
@@ -19,6 +21,8 @@ pub struct EngineConfig {
     pub sampler: SamplerConfig,
     pub synthesis: SynthesisConfig,
     pub method: Method,
+    /// Trajectory pairs (always, outside the experiment's `--abstract` thought experiment).
+    pub space: QuerySpace,
     pub seed: u64,
 }
 
@@ -31,6 +35,7 @@ impl Default for EngineConfig {
             sampler: SamplerConfig::default(),
             synthesis: SynthesisConfig::default(),
             method: Method::Active,
+            space: QuerySpace::Trajectories,
             seed: 1,
         }
     }
@@ -106,6 +111,7 @@ impl Elicitation {
     fn new_unsampled(config: EngineConfig) -> Self {
         let generator = make_generator(
             config.method,
+            config.space,
             &config.synthesis,
             &config.world,
             &config.bounds,

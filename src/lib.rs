@@ -13,6 +13,7 @@
 
 pub mod config;
 pub mod elicit;
+pub mod experiment;
 pub mod input_error;
 pub mod likert;
 pub mod optim;

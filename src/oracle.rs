@@ -9,6 +9,7 @@ use crate::stats::{median, quantile};
 use crate::teacher::Teacher;
 use serde::Serialize;
 use std::io;
+use std::ops::ControlFlow;
 
 /// What happened at one query.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -40,6 +41,10 @@ pub struct Summary {
 /// Ask `teacher` until `engine` holds `queries` answers. Each query and answer is recorded in
 /// `log` (flushed) before `on_step` reports it. `already_shown` is a query the log holds unanswered
 /// (a resumed session): when the engine regenerates it, it is not recorded twice.
+///
+/// `on_step` may return `ControlFlow::Break` to stop early (Ctrl-C in an experiment); the run
+/// then ends without an `end` event, as an interrupted session does, and the summary covers the
+/// answers given.
 pub fn run(
     engine: &mut Elicitation,
     teacher: &Teacher,
@@ -47,7 +52,7 @@ pub fn run(
     queries: usize,
     log: &mut dyn SessionLog,
     already_shown: Option<&Query>,
-    mut on_step: impl FnMut(&StepReport, &Elicitation),
+    mut on_step: impl FnMut(&StepReport, &Elicitation) -> ControlFlow<()>,
 ) -> io::Result<Summary> {
     let mut times = Vec::with_capacity(queries);
     let seed = engine.config().seed;
@@ -84,16 +89,22 @@ pub fn run(
             ms: timing.total_ms(),
             objective: query.objective,
         };
-        on_step(&report, engine);
+        if on_step(&report, engine).is_break() {
+            return Ok(summarize(engine, w_true, &times));
+        }
     }
     log.record(&Event::End {
         answers: engine.answers(),
     })?;
-    Ok(Summary {
+    Ok(summarize(engine, w_true, &times))
+}
+
+fn summarize(engine: &Elicitation, w_true: &Weights, times: &[f64]) -> Summary {
+    Summary {
         method: engine.config().method.name().to_string(),
         queries: engine.answers(),
         m: engine.alignment(w_true),
-        median_ms: median(&times),
-        p95_ms: quantile(&times, 0.95),
-    })
+        median_ms: median(times),
+        p95_ms: quantile(times, 0.95),
+    }
 }

@@ -81,6 +81,97 @@ pub fn one_way_anova(groups: &[Vec<f64>]) -> Option<(f64, usize, usize, f64)> {
     Some((f, df1, df2, p))
 }
 
+/// A paired (dependent-samples) t-test: the statistic, its degrees of freedom and the two-sided
+/// p-value, with the mean and sd of the differences.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairedTTest {
+    pub n: usize,
+    pub mean_diff: f64,
+    pub sd_diff: f64,
+    pub t: f64,
+    pub df: usize,
+    pub p: f64,
+}
+
+/// The paired t-test of `a` against `b` (d = a − b): t = d̄ / (s_d / √n) with n − 1 degrees of
+/// freedom, p = 2·P(T > |t|) by Student's t survival function (accurate far in the tail).
+/// None with fewer than two pairs or unequal lengths. All differences equal: t = ±∞ (p = 0),
+/// or 0 (p = 1) when they are all zero.
+pub fn paired_t_test(a: &[f64], b: &[f64]) -> Option<PairedTTest> {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    if a.len() != b.len() || a.len() < 2 {
+        return None;
+    }
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    let (mean_diff, sd_diff) = mean_sd(&d);
+    let n = d.len();
+    let df = n - 1;
+    let t = if sd_diff == 0.0 {
+        if mean_diff == 0.0 {
+            0.0
+        } else {
+            mean_diff.signum() * f64::INFINITY
+        }
+    } else {
+        mean_diff / (sd_diff / (n as f64).sqrt())
+    };
+    let p = if t.is_infinite() {
+        0.0
+    } else {
+        StudentsT::new(0.0, 1.0, df as f64)
+            .map(|dist| (2.0 * dist.sf(t.abs())).min(1.0))
+            .unwrap_or(f64::NAN)
+    };
+    Some(PairedTTest {
+        n,
+        mean_diff,
+        sd_diff,
+        t,
+        df,
+        p,
+    })
+}
+
+#[cfg(test)]
+mod ttest_tests {
+    use super::*;
+
+    #[test]
+    fn paired_t_by_hand() {
+        // d = (1, 2, 3): d̄ = 2, s_d = 1, t = 2/(1/√3) = 2√3, df = 2. For 2 degrees of freedom
+        // P(|T| > t) = 1 − t/√(2 + t²) = 1 − 2√3/√14.
+        let a = [2.0, 4.0, 6.0];
+        let b = [1.0, 2.0, 3.0];
+        let r = paired_t_test(&a, &b).expect("defined");
+        assert_eq!((r.n, r.df), (3, 2));
+        assert!((r.mean_diff - 2.0).abs() < 1e-12 && (r.sd_diff - 1.0).abs() < 1e-12);
+        assert!((r.t - 2.0 * 3f64.sqrt()).abs() < 1e-12, "{}", r.t);
+        let p = 1.0 - 2.0 * 3f64.sqrt() / 14f64.sqrt();
+        assert!((r.p - p).abs() < 1e-9, "{} vs {p}", r.p);
+        // Swapping the samples flips t, not p.
+        let s = paired_t_test(&b, &a).expect("defined");
+        assert!((s.t + r.t).abs() < 1e-12 && (s.p - r.p).abs() < 1e-12);
+        // df = 1 is Cauchy: d = (1, 3): d̄ = 2, s_d = √2, t = 2; p = 1 − (2/π)·atan 2.
+        let r = paired_t_test(&[1.0, 3.0], &[0.0, 0.0]).expect("defined");
+        assert!((r.t - 2.0).abs() < 1e-12);
+        let p = 1.0 - 2.0 / std::f64::consts::PI * 2f64.atan();
+        assert!((r.p - p).abs() < 1e-9, "{} vs {p}", r.p);
+        // A far tail keeps its magnitude instead of rounding to 0.
+        // d̄ ≈ 0.0134, s_d = 0.02 → t ≈ 30 with 1999 df: p ≈ 1e-160.
+        let x: Vec<f64> = (0..2000)
+            .map(|i| 0.0134 + 0.01 * ((i % 7) as f64 - 3.0))
+            .collect();
+        let r = paired_t_test(&x, &vec![0.0; 2000]).expect("defined");
+        assert!(r.p > 0.0 && r.p < 1e-100, "{}", r.p);
+        assert!(paired_t_test(&[1.0], &[0.0]).is_none());
+        assert!(paired_t_test(&[1.0, 2.0], &[0.0]).is_none());
+        assert_eq!(
+            paired_t_test(&[1.0, 2.0], &[1.0, 2.0]).map(|r| r.p),
+            Some(1.0)
+        );
+    }
+}
+
 #[cfg(test)]
 mod anova_tests {
     use super::*;

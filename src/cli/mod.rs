@@ -1,6 +1,7 @@
 //! Command-line parsing and the subcommands.
 
 mod common;
+mod experiment_cmd;
 mod export_cmd;
 mod oracle_cmd;
 mod replay_cmd;
@@ -25,6 +26,8 @@ enum Command {
     Resume(run_cmd::ResumeArgs),
     /// Run a simulated user headless (the paper's simulation experiment, one run).
     Oracle(oracle_cmd::OracleArgs),
+    /// The paper's simulation experiment: methods × runs × queries, with t-tests and plots.
+    Experiment(experiment_cmd::ExperimentArgs),
     /// Step through a recorded session, or verify it (`--verify`).
     Replay(replay_cmd::ReplayArgs),
     /// Print what a session learned (weights, answers, Likert results).
@@ -44,6 +47,7 @@ pub fn main() -> i32 {
         Some(Command::Run(args)) => run_cmd::run(&args),
         Some(Command::Resume(args)) => run_cmd::resume(&args),
         Some(Command::Oracle(args)) => oracle_cmd::run(&args),
+        Some(Command::Experiment(args)) => experiment_cmd::run(&args),
         Some(Command::Replay(args)) => replay_cmd::run(&args),
         Some(Command::Export(args)) => export_cmd::run(&args),
         None => run_cmd::run(&run_cmd::RunArgs::default()),

@@ -103,6 +103,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             if write_error.is_none() {
                 write_error = print_step(&mut out, json, step).err();
             }
+            std::ops::ControlFlow::Continue(())
         },
     )
     .map_err(|e| io_err("cannot write the session journal", e))?;

@@ -1,6 +1,7 @@
 //! Query generation: the paper's active synthesis (Sec. IV) and its two baselines (Sec. VI).
 
 pub mod discrete;
+pub mod feature_space;
 pub mod non_active;
 pub mod objective;
 pub mod synthesis;
@@ -121,6 +122,26 @@ impl Method {
     }
 }
 
+/// What a query is made of.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum QuerySpace {
+    /// A scenario and two feasible trajectories (the paper's method and baselines).
+    #[default]
+    Trajectories,
+    /// A unit feature difference ψ chosen directly: the thought experiment of Sec. VI.
+    Features,
+}
+
+impl QuerySpace {
+    pub fn name(self) -> &'static str {
+        match self {
+            QuerySpace::Trajectories => "trajectories",
+            QuerySpace::Features => "features",
+        }
+    }
+}
+
 /// Settings of the query generators.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SynthesisConfig {
@@ -154,18 +175,26 @@ impl Default for SynthesisConfig {
     }
 }
 
-/// The generator for `method`. `seed` fixes once-per-run draws (the discrete candidate set).
+/// The generator for `method` in `space`. `seed` fixes once-per-run draws (the discrete
+/// candidate set).
 pub fn make_generator(
     method: Method,
+    space: QuerySpace,
     cfg: &SynthesisConfig,
     world: &World,
     bounds: &Bounds,
     seed: u64,
 ) -> Box<dyn QueryGenerator> {
-    match method {
-        Method::Active => Box::new(ActiveSynthesis::new(*cfg)),
-        Method::NonActive => Box::new(NonActive::new(*cfg)),
-        Method::NonSynthesis => Box::new(NonSynthesis::new(cfg, world, bounds, seed)),
+    use feature_space::{ActiveFeatures, DiscreteFeatures, RandomFeatures};
+    match (space, method) {
+        (QuerySpace::Trajectories, Method::Active) => Box::new(ActiveSynthesis::new(*cfg)),
+        (QuerySpace::Trajectories, Method::NonActive) => Box::new(NonActive::new(*cfg)),
+        (QuerySpace::Trajectories, Method::NonSynthesis) => {
+            Box::new(NonSynthesis::new(cfg, world, bounds, seed))
+        }
+        (QuerySpace::Features, Method::Active) => Box::new(ActiveFeatures::new(*cfg)),
+        (QuerySpace::Features, Method::NonActive) => Box::new(RandomFeatures),
+        (QuerySpace::Features, Method::NonSynthesis) => Box::new(DiscreteFeatures::new(cfg, seed)),
     }
 }
 

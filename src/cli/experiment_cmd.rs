@@ -1,0 +1,319 @@
+//! `drivepref experiment`: the paper's simulation experiment (Sec. VI) as one command: arms ×
+//! runs × queries in parallel, with a progress bar, Ctrl-C that keeps the finished runs, and the
+//! tables and figures written to a directory.
+
+use super::CliError;
+use super::common::{EngineArgs, OracleOverrides, resolve};
+use clap::Args;
+use drivepref::config::ValidConfig;
+use drivepref::experiment::{self, Arm, Outcome, Plan, Progress, curves, plots, report};
+use drivepref::input_error::InputError;
+use drivepref::query::{Method, QuerySpace};
+use drivepref::teacher::Teacher;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Args, Debug)]
+pub struct ExperimentArgs {
+    /// Methods to compare, comma-separated: active, non-active, non-synthesis.
+    #[arg(
+        long,
+        value_name = "LIST",
+        default_value = "active,non-active,non-synthesis"
+    )]
+    methods: String,
+    /// Runs per method (run r uses seed S + r - 1 in every arm).
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    runs: usize,
+    /// Simulated users, comma-separated: ideal, flip:P, boltzmann:B (default: the config's).
+    #[arg(long, value_name = "LIST")]
+    teacher: Option<String>,
+    /// True weights a,b,c,d,e, or a file written by `drivepref export` (default: the config's).
+    #[arg(long, value_name = "W", allow_hyphen_values = true)]
+    w_true: Option<String>,
+    /// Output directory (default: results/<UTC date-time>/).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Also run every method with abstract queries: a unit feature difference chosen directly
+    /// (the paper's thought experiment, Fig. 4 right).
+    #[arg(long = "abstract")]
+    abstract_queries: bool,
+    /// Queries at which summary.md reports m, comma-separated (the last query is always added).
+    #[arg(long, value_name = "LIST", default_value = "25,50,100")]
+    checkpoints: String,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    #[command(flatten)]
+    engine: EngineArgs,
+}
+
+fn parse_list<T>(
+    flag: &'static str,
+    text: &str,
+    parse: impl Fn(&str) -> Result<T, String>,
+) -> Result<Vec<T>, InputError> {
+    let items: Vec<T> = text
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(&parse)
+        .collect::<Result<_, _>>()
+        .map_err(|e| InputError::flag(flag, e))?;
+    if items.is_empty() {
+        return Err(InputError::flag(flag, "needs at least one value"));
+    }
+    Ok(items)
+}
+
+/// The settings to compare, each with its name.
+fn settings(args: &ExperimentArgs) -> Result<Vec<(String, ValidConfig)>, InputError> {
+    let overrides = OracleOverrides {
+        w_true: args.w_true.clone(),
+        ..OracleOverrides::default()
+    };
+    let cfg = resolve(&args.engine, &overrides, false)?;
+    let name = match &args.engine.config {
+        Some(p) => p.display().to_string(),
+        None => "default".to_string(),
+    };
+    Ok(vec![(name, cfg)])
+}
+
+/// Turn the arguments into the plan: settings × teachers × methods (× query spaces).
+fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
+    if args.runs == 0 {
+        return Err(InputError::flag("--runs", "must be ≥ 1"));
+    }
+    if args.jobs == Some(0) {
+        return Err(InputError::flag("--jobs", "must be ≥ 1"));
+    }
+    let methods = parse_list("--methods", &args.methods, |m| {
+        Method::parse(m).ok_or_else(|| {
+            format!("unknown method `{m}`: expected active, non-active or non-synthesis")
+        })
+    })?;
+    let settings = settings(args)?;
+    let first = &settings[0].1;
+    let teachers = match &args.teacher {
+        Some(t) => parse_list("--teacher", t, Teacher::parse)?,
+        None => vec![first.oracle.teacher],
+    };
+    let spaces: &[QuerySpace] = if args.abstract_queries {
+        &[QuerySpace::Trajectories, QuerySpace::Features]
+    } else {
+        &[QuerySpace::Trajectories]
+    };
+    let mut arms = Vec::new();
+    for (name, cfg) in &settings {
+        for teacher in &teachers {
+            for &space in spaces {
+                for &method in &methods {
+                    arms.push(Arm {
+                        setting: name.clone(),
+                        teacher: *teacher,
+                        engine: drivepref::elicit::EngineConfig {
+                            method,
+                            space,
+                            ..cfg.engine.clone()
+                        },
+                    });
+                }
+            }
+        }
+    }
+    Ok(Plan {
+        arms,
+        runs: args.runs,
+        queries: first.oracle.queries,
+        seed: first.engine.seed,
+        w_true: first.oracle.w_true,
+    })
+}
+
+/// Seconds since the Unix epoch as a UTC civil date-time (Howard Hinnant's days-to-civil).
+fn utc(secs: u64) -> (i64, u32, u32, u32, u32, u32) {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    (
+        y,
+        m,
+        d,
+        (rem / 3600) as u32,
+        (rem / 60 % 60) as u32,
+        (rem % 60) as u32,
+    )
+}
+
+fn now_utc() -> (String, String) {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let (y, mo, d, h, mi, s) = utc(secs);
+    (
+        format!("{y:04}-{mo:02}-{d:02}T{h:02}:{mi:02}:{s:02}Z"),
+        format!("{y:04}-{mo:02}-{d:02}T{h:02}-{mi:02}-{s:02}Z"),
+    )
+}
+
+fn progress_bar(plan: &Plan, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let total = (plan.total_runs() * plan.queries) as u64;
+    let bar = ProgressBar::new(total);
+    let style = ProgressStyle::with_template(
+        "{elapsed_precise} [{bar:30}] {msg}, {percent}% of queries, ETA {eta}",
+    )
+    .map(|s| s.progress_chars("=> "))
+    .unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar.set_message(format!("runs 0/{}", plan.total_runs()));
+    bar
+}
+
+fn write_file(path: &Path, contents: &[u8]) -> Result<(), CliError> {
+    std::fs::write(path, contents)
+        .map_err(|e| CliError::Io(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Write every output of the experiment into `dir`; returns the files written.
+fn write_outputs(
+    dir: &Path,
+    plan: &Plan,
+    outcome: &Outcome,
+    checkpoints: &[usize],
+    meta: &report::Meta,
+) -> Result<Vec<PathBuf>, CliError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::Io(format!("cannot create {}: {e}", dir.display())))?;
+    let curves = curves::curves(plan, outcome);
+    let mut csv = Vec::new();
+    report::write_csv(plan, outcome, &mut csv)
+        .map_err(|e| CliError::Io(format!("cannot format m.csv: {e}")))?;
+    let summary = report::summary(plan, outcome, &curves, checkpoints, meta);
+    let convergence =
+        plots::convergence_svg(plan, outcome, &curves).map_err(|e| CliError::Io(e.to_string()))?;
+    let weights = plots::weights_svg(plan, outcome).map_err(|e| CliError::Io(e.to_string()))?;
+    let files = [
+        ("m.csv", csv),
+        ("summary.md", summary.into_bytes()),
+        ("convergence.svg", convergence.into_bytes()),
+        ("weights.svg", weights.into_bytes()),
+    ];
+    let mut written = Vec::new();
+    for (name, bytes) in files {
+        let path = dir.join(name);
+        write_file(&path, &bytes)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
+    let plan = plan(args)?;
+    let checkpoints = parse_list("--checkpoints", &args.checkpoints, |c| {
+        c.parse::<usize>()
+            .ok()
+            .filter(|&q| q >= 1)
+            .ok_or_else(|| format!("`{c}` is not a query number ≥ 1"))
+    })?;
+    let (started, stamp) = now_utc();
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(stamp));
+    // Fail on an unwritable directory now, not after minutes of work.
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| CliError::Io(format!("cannot create {}: {e}", dir.display())))?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let cancel = Arc::clone(&cancel);
+        // A second handler cannot be installed in one process; without one, Ctrl-C kills.
+        let _ = ctrlc::set_handler(move || cancel.store(true, Ordering::Relaxed));
+    }
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(j) = args.jobs {
+        pool = pool.num_threads(j);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| CliError::Io(format!("cannot start worker threads: {e}")))?;
+    let bar = progress_bar(&plan, args.quiet);
+    let total_runs = plan.total_runs();
+    let outcome = pool.install(|| {
+        experiment::run_plan(&plan, &cancel, &|p: Progress| {
+            bar.set_position(p.queries_done as u64);
+            bar.set_message(format!("runs {}/{total_runs}", p.runs_done));
+        })
+    });
+    bar.finish_and_clear();
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let meta = report::Meta {
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        started,
+        cores,
+    };
+    if outcome.results.is_empty() {
+        eprintln!("stopped before any run finished; nothing written");
+        return Ok(130);
+    }
+    let written = write_outputs(&dir, &plan, &outcome, &checkpoints, &meta)?;
+    let curves = curves::curves(&plan, &outcome);
+    for c in &curves {
+        let last = c.mean.last().copied().unwrap_or(f64::NAN);
+        println!(
+            "{:<40} runs={:<3} m@{}={:.4}",
+            plots::label(&plan, c.arm),
+            c.runs,
+            plan.queries,
+            last
+        );
+    }
+    println!(
+        "wall {:.1} s on {} threads; {} of {} runs",
+        outcome.wall.as_secs_f64(),
+        outcome.threads,
+        outcome.results.len(),
+        total_runs
+    );
+    for p in &written {
+        println!("wrote {}", p.display());
+    }
+    if outcome.cancelled {
+        eprintln!("stopped by Ctrl-C: the finished runs are written");
+        return Ok(130);
+    }
+    Ok(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn civil_dates() {
+        assert_eq!(utc(0), (1970, 1, 1, 0, 0, 0));
+        // 2026-12-13T07:38:02Z
+        assert_eq!(utc(1_797_147_482), (2026, 12, 13, 7, 38, 2));
+        // 2024-02-29T23:59:59Z, a leap day.
+        assert_eq!(utc(1_709_251_199), (2024, 2, 29, 23, 59, 59));
+    }
+}

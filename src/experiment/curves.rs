@@ -1,0 +1,77 @@
+//! m per arm and query over the finished runs: the numbers behind every table and figure.
+
+use super::{Outcome, Plan, RunResult};
+use crate::stats::{PairedTTest, mean_sd, paired_t_test};
+
+/// The curve of one arm: mean and sd of m over its runs after each answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    pub arm: usize,
+    /// Finished runs behind the curve.
+    pub runs: usize,
+    /// mean[q-1], sd[q-1]: m after answer q.
+    pub mean: Vec<f64>,
+    pub sd: Vec<f64>,
+}
+
+/// The results of one arm.
+pub fn runs_of(outcome: &Outcome, arm: usize) -> impl Iterator<Item = &RunResult> {
+    outcome.results.iter().filter(move |r| r.arm == arm)
+}
+
+/// m after answer `query` (1-based) in each finished run of `arm`.
+pub fn m_at(outcome: &Outcome, arm: usize, query: usize) -> Vec<f64> {
+    runs_of(outcome, arm)
+        .filter_map(|r| r.m.get(query.checked_sub(1)?).copied())
+        .collect()
+}
+
+/// The curve of every arm (arms without a finished run have empty curves).
+pub fn curves(plan: &Plan, outcome: &Outcome) -> Vec<Curve> {
+    (0..plan.arms.len())
+        .map(|arm| {
+            let runs = runs_of(outcome, arm).count();
+            let (mean, sd) = (1..=plan.queries)
+                .map(|q| mean_sd(&m_at(outcome, arm, q)))
+                .unzip();
+            Curve {
+                arm,
+                runs,
+                mean,
+                sd,
+            }
+        })
+        .collect()
+}
+
+/// The paired t-test of arm `a` against arm `b` over every (run, query) pair both finished, as
+/// the paper reports its H1 and H2 (10 runs × 200 queries: t(1999)). None without two pairs.
+pub fn compare_all_queries(outcome: &Outcome, a: usize, b: usize) -> Option<PairedTTest> {
+    let (xs, ys) = pairs(outcome, a, b, None);
+    paired_t_test(&xs, &ys)
+}
+
+/// The paired t-test over runs of m after answer `query` alone.
+pub fn compare_at(outcome: &Outcome, a: usize, b: usize, query: usize) -> Option<PairedTTest> {
+    let (xs, ys) = pairs(outcome, a, b, Some(query));
+    paired_t_test(&xs, &ys)
+}
+
+fn pairs(outcome: &Outcome, a: usize, b: usize, query: Option<usize>) -> (Vec<f64>, Vec<f64>) {
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    for ra in runs_of(outcome, a) {
+        let Some(rb) = runs_of(outcome, b).find(|r| r.run == ra.run) else {
+            continue;
+        };
+        let n = ra.m.len().min(rb.m.len());
+        let range = match query {
+            Some(q) if q >= 1 && q <= n => q - 1..q,
+            Some(_) => 0..0,
+            None => 0..n,
+        };
+        xs.extend_from_slice(&ra.m[range.clone()]);
+        ys.extend_from_slice(&rb.m[range]);
+    }
+    (xs, ys)
+}

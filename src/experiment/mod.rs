@@ -1,0 +1,273 @@
+//! The paper's simulation experiment (Sec. VI): every arm (a setting, a teacher, a method and a
+//! query space) is run from `runs` seeds for `queries` answers, in parallel, through the same
+//! [`oracle::run`] loop as `drivepref oracle`; m is kept after every answer.
+//!
+//! The faces: [`report`] writes `m.csv` and `summary.md`, [`plots`] the two SVG figures. The
+//! command line (progress bar, Ctrl-C) lives in the binary.
+
+pub mod curves;
+pub mod plots;
+pub mod report;
+
+use crate::elicit::{Elicitation, EngineConfig};
+use crate::oracle;
+use crate::query::{Method, QuerySpace};
+use crate::reward::Weights;
+use crate::session::NullLog;
+use crate::teacher::Teacher;
+use rayon::prelude::*;
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+/// One arm of the experiment: what is compared.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Arm {
+    /// The name of the settings (a preset or the config file), as given on the command line.
+    pub setting: String,
+    pub teacher: Teacher,
+    /// The engine settings; its `method`, `space` and `seed` are set per arm and run.
+    pub engine: EngineConfig,
+}
+
+impl Arm {
+    pub fn method(&self) -> Method {
+        self.engine.method
+    }
+
+    pub fn space(&self) -> QuerySpace {
+        self.engine.space
+    }
+
+    /// The method's name, with `-phi` for the feature-space variant.
+    pub fn method_label(&self) -> String {
+        match self.space() {
+            QuerySpace::Trajectories => self.method().name().to_string(),
+            QuerySpace::Features => format!("{}-phi", self.method().name()),
+        }
+    }
+
+    /// Arms in the same group differ only in method and query space: they are compared.
+    pub fn group(&self) -> (String, String) {
+        (self.setting.clone(), self.teacher.to_string())
+    }
+}
+
+/// The whole experiment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    pub arms: Vec<Arm>,
+    /// Runs per arm; run r (0-based) uses seed `seed + r` in every arm, so runs pair across arms
+    /// and each one is the same as `drivepref oracle --seed <seed + r>`.
+    pub runs: usize,
+    pub queries: usize,
+    pub seed: u64,
+    pub w_true: Weights,
+}
+
+impl Plan {
+    /// The seed of run `run`.
+    pub fn run_seed(&self, run: usize) -> u64 {
+        self.seed.wrapping_add(run as u64)
+    }
+
+    pub fn total_runs(&self) -> usize {
+        self.arms.len() * self.runs
+    }
+}
+
+/// What one finished run produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunResult {
+    /// Index into `Plan::arms`.
+    pub arm: usize,
+    /// 0-based run number.
+    pub run: usize,
+    pub seed: u64,
+    /// m after answers 1..=queries.
+    pub m: Vec<f64>,
+    /// Milliseconds per query (sampling plus generation).
+    pub ms: Vec<f64>,
+    /// Samples of the prior (before any answer) and of the final posterior.
+    pub prior: Vec<Weights>,
+    pub posterior: Vec<Weights>,
+}
+
+/// The finished runs, in (arm, run) order, and whether the experiment was stopped early.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    pub results: Vec<RunResult>,
+    pub cancelled: bool,
+    pub wall: Duration,
+    /// Threads the runs were spread over.
+    pub threads: usize,
+}
+
+/// Progress, reported after every answer of every run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress {
+    pub queries_done: usize,
+    pub runs_done: usize,
+}
+
+/// Run every arm `plan.runs` times on the current rayon pool. `cancel` is polled after every
+/// answer: once set, unfinished runs are dropped and the finished ones returned.
+pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) + Sync)) -> Outcome {
+    let start = Instant::now();
+    let queries_done = AtomicUsize::new(0);
+    let runs_done = AtomicUsize::new(0);
+    // Run-major order: an early stop leaves every arm with about the same number of runs.
+    let jobs: Vec<(usize, usize)> = (0..plan.runs)
+        .flat_map(|run| (0..plan.arms.len()).map(move |arm| (arm, run)))
+        .collect();
+    let mut results: Vec<RunResult> = jobs
+        .par_iter()
+        .with_max_len(1)
+        .filter_map(|&(arm, run)| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            let r = run_one(plan, arm, run, cancel, &|| {
+                let q = queries_done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress(Progress {
+                    queries_done: q,
+                    runs_done: runs_done.load(Ordering::Relaxed),
+                });
+            })?;
+            let n = runs_done.fetch_add(1, Ordering::Relaxed) + 1;
+            progress(Progress {
+                queries_done: queries_done.load(Ordering::Relaxed),
+                runs_done: n,
+            });
+            Some(r)
+        })
+        .collect();
+    results.sort_by_key(|r| (r.arm, r.run));
+    Outcome {
+        results,
+        cancelled: cancel.load(Ordering::Relaxed),
+        wall: start.elapsed(),
+        threads: rayon::current_num_threads(),
+    }
+}
+
+/// One run of one arm; None if cancelled before it finished.
+fn run_one(
+    plan: &Plan,
+    arm: usize,
+    run: usize,
+    cancel: &AtomicBool,
+    on_answer: &dyn Fn(),
+) -> Option<RunResult> {
+    let a = &plan.arms[arm];
+    let seed = plan.run_seed(run);
+    let mut engine = Elicitation::new(EngineConfig {
+        seed,
+        ..a.engine.clone()
+    });
+    let prior = engine.samples().w.clone();
+    let mut m = Vec::with_capacity(plan.queries);
+    let mut ms = Vec::with_capacity(plan.queries);
+    let summary = oracle::run(
+        &mut engine,
+        &a.teacher,
+        &plan.w_true,
+        plan.queries,
+        &mut NullLog,
+        None,
+        |step, _| {
+            m.push(step.m);
+            ms.push(step.ms);
+            on_answer();
+            if cancel.load(Ordering::Relaxed) {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        },
+    )
+    .ok()?;
+    (summary.queries == plan.queries).then(|| RunResult {
+        arm,
+        run,
+        seed,
+        m,
+        ms,
+        prior,
+        posterior: engine.samples().w.clone(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::PAPER_W_TRUE;
+
+    fn tiny_plan() -> Plan {
+        let mut engine = EngineConfig::default();
+        engine.sampler.samples = 200;
+        engine.sampler.burn_in = 200;
+        let arms = [Method::Active, Method::NonActive]
+            .into_iter()
+            .map(|method| Arm {
+                setting: "test".into(),
+                teacher: Teacher::Ideal,
+                engine: EngineConfig {
+                    method,
+                    ..engine.clone()
+                },
+            })
+            .collect();
+        Plan {
+            arms,
+            runs: 2,
+            queries: 4,
+            seed: 5,
+            w_true: PAPER_W_TRUE,
+        }
+    }
+
+    #[test]
+    fn runs_match_the_oracle_and_pair_by_seed() {
+        let plan = tiny_plan();
+        let out = run_plan(&plan, &AtomicBool::new(false), &|_| {});
+        assert!(!out.cancelled);
+        assert_eq!(out.results.len(), 4);
+        let keys: Vec<_> = out.results.iter().map(|r| (r.arm, r.run, r.seed)).collect();
+        assert_eq!(keys, [(0, 0, 5), (0, 1, 6), (1, 0, 5), (1, 1, 6)]);
+        // The same run through the oracle loop directly gives the same curve.
+        let mut e = Elicitation::new(EngineConfig {
+            seed: 6,
+            ..plan.arms[1].engine.clone()
+        });
+        let mut m = Vec::new();
+        oracle::run(
+            &mut e,
+            &Teacher::Ideal,
+            &PAPER_W_TRUE,
+            4,
+            &mut NullLog,
+            None,
+            |s, _| {
+                m.push(s.m);
+                ControlFlow::Continue(())
+            },
+        )
+        .unwrap();
+        assert_eq!(out.results[3].m, m);
+    }
+
+    #[test]
+    fn cancel_keeps_only_finished_runs() {
+        let plan = tiny_plan();
+        let cancel = AtomicBool::new(false);
+        let out = run_plan(&plan, &cancel, &|p| {
+            if p.runs_done >= 1 {
+                cancel.store(true, Ordering::Relaxed);
+            }
+        });
+        assert!(out.cancelled);
+        assert!(!out.results.is_empty() && out.results.len() < 4);
+        assert!(out.results.iter().all(|r| r.m.len() == 4));
+    }
+}

@@ -1,0 +1,363 @@
+//! The experiment's text outputs: `m.csv` (one row per run and query) and `summary.md` (the
+//! paper's table, H1/H2 t-tests with a Bonferroni note, an honest account of active against
+//! non-synthesis, and the timings).
+
+use super::curves::{Curve, compare_all_queries, compare_at, m_at, runs_of};
+use super::{Outcome, Plan};
+use crate::query::{Method, QuerySpace};
+use crate::stats::{PairedTTest, mean_sd, median, quantile};
+use std::fmt::Write as _;
+use std::io::{self, Write};
+
+/// What the summary says about how it was made.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Meta {
+    /// The command line, as typed.
+    pub command: String,
+    /// When the experiment started (UTC, ISO 8601).
+    pub started: String,
+    /// Logical cores of the machine.
+    pub cores: usize,
+}
+
+/// `m.csv`: `method,run,seed,query,m,setting,teacher,space`, one row per finished run and query
+/// (m after that answer; run is 1-based).
+pub fn write_csv(plan: &Plan, outcome: &Outcome, out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "method,run,seed,query,m,setting,teacher,space")?;
+    for r in &outcome.results {
+        let arm = &plan.arms[r.arm];
+        for (q, m) in r.m.iter().enumerate() {
+            writeln!(
+                out,
+                "{},{},{},{},{:.6},{},{},{}",
+                arm.method().name(),
+                r.run + 1,
+                r.seed,
+                q + 1,
+                m,
+                csv_field(&arm.setting),
+                arm.teacher,
+                arm.space().name()
+            )?;
+        }
+    }
+    out.flush()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The checkpoints actually reported: those within the run, plus the last query.
+pub fn checkpoints(requested: &[usize], queries: usize) -> Vec<usize> {
+    let mut c: Vec<usize> = requested
+        .iter()
+        .copied()
+        .filter(|&q| q >= 1 && q <= queries)
+        .collect();
+    c.push(queries);
+    c.sort_unstable();
+    c.dedup();
+    c
+}
+
+/// One comparison the summary tests: arm `active` against arm `other`, in the same group and
+/// query space.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Comparison {
+    pub active: usize,
+    pub other: usize,
+}
+
+/// Every (active, baseline) pair of arms that share setting, teacher and query space.
+pub fn comparisons(plan: &Plan) -> Vec<Comparison> {
+    let mut out = Vec::new();
+    for (i, a) in plan.arms.iter().enumerate() {
+        if a.method() != Method::Active {
+            continue;
+        }
+        for baseline in [Method::NonActive, Method::NonSynthesis] {
+            if let Some(j) = plan.arms.iter().position(|b| {
+                b.method() == baseline && b.group() == a.group() && b.space() == a.space()
+            }) {
+                out.push(Comparison {
+                    active: i,
+                    other: j,
+                });
+            }
+        }
+    }
+    out
+}
+
+fn fmt_p(p: f64) -> String {
+    if p.is_nan() {
+        "n/a".into()
+    } else if p == 0.0 {
+        "< 1e-300".into()
+    } else if p < 1e-3 {
+        format!("{p:.1e}")
+    } else {
+        format!("{p:.4}")
+    }
+}
+
+fn fmt_t(t: &PairedTTest) -> String {
+    format!("t({}) = {:.3}", t.df, t.t)
+}
+
+fn arm_name(plan: &Plan, arm: usize) -> String {
+    let a = &plan.arms[arm];
+    let groups: std::collections::BTreeSet<_> = plan.arms.iter().map(|a| a.group()).collect();
+    if groups.len() > 1 {
+        format!("{} ({}, {})", a.method_label(), a.setting, a.teacher)
+    } else {
+        a.method_label()
+    }
+}
+
+/// `summary.md`.
+pub fn summary(
+    plan: &Plan,
+    outcome: &Outcome,
+    curves: &[Curve],
+    requested_checkpoints: &[usize],
+    meta: &Meta,
+) -> String {
+    let mut s = String::new();
+    let cps = checkpoints(requested_checkpoints, plan.queries);
+    let w = plan.w_true.map(|x| format!("{x:.4}")).join(", ");
+    let _ = writeln!(s, "# drivepref experiment\n");
+    let _ = writeln!(s, "Command: `{}`\n", meta.command);
+    let _ = writeln!(
+        s,
+        "- Started {} (UTC). Wall time **{:.1} s** on {} threads; the machine has {} cores.",
+        meta.started,
+        outcome.wall.as_secs_f64(),
+        outcome.threads,
+        meta.cores
+    );
+    let seeds = if plan.runs == 1 {
+        format!("seed {}", plan.seed)
+    } else {
+        format!("seeds {}–{}", plan.seed, plan.run_seed(plan.runs - 1))
+    };
+    let _ = writeln!(
+        s,
+        "- {} arms × {} runs ({seeds}; run r of every arm uses the same seed) × {} queries. \
+         w_true = ({w}), in the order road boundary, lanes, speed, heading, collision.",
+        plan.arms.len(),
+        plan.runs,
+        plan.queries
+    );
+    let first = &plan.arms[0].engine;
+    let _ = writeln!(
+        s,
+        "- Posterior: update `{}`, M = {} samples. m is eq. 18 after each answer.",
+        first.rule.name(),
+        first.sampler.samples
+    );
+    if outcome.cancelled {
+        let _ = writeln!(
+            s,
+            "- **Stopped early (Ctrl-C)**: {} of {} runs finished; only finished runs are \
+             reported.",
+            outcome.results.len(),
+            plan.total_runs()
+        );
+    }
+
+    let _ = writeln!(
+        s,
+        "\n## m after {} answers (mean ± sd over runs)\n",
+        join_and(&cps.iter().map(|c| c.to_string()).collect::<Vec<_>>())
+    );
+    let _ = write!(s, "| setting | teacher | method | runs |");
+    for c in &cps {
+        let _ = write!(s, " {c} |");
+    }
+    let _ = write!(s, "\n| --- | --- | --- | --- |");
+    for _ in &cps {
+        let _ = write!(s, " --- |");
+    }
+    let _ = writeln!(s);
+    for c in curves {
+        let a = &plan.arms[c.arm];
+        let _ = write!(
+            s,
+            "| {} | {} | {} | {} |",
+            a.setting,
+            a.teacher,
+            a.method_label(),
+            c.runs
+        );
+        for &q in &cps {
+            let (m, sd) = mean_sd(&m_at(outcome, c.arm, q));
+            if m.is_nan() {
+                let _ = write!(s, " — |");
+            } else {
+                let _ = write!(s, " {m:.3} ± {sd:.3} |");
+            }
+        }
+        let _ = writeln!(s);
+    }
+
+    let comps = comparisons(plan);
+    if !comps.is_empty() {
+        write_t_tests(&mut s, plan, outcome, &comps);
+        write_active_vs_non_synthesis(&mut s, plan, outcome, &comps, &cps);
+    }
+
+    let _ = writeln!(
+        s,
+        "\n## Time per query (sampling + generation, ms, over all runs)\n"
+    );
+    let _ = writeln!(s, "| arm | median | p95 |\n| --- | --- | --- |");
+    for (i, _) in plan.arms.iter().enumerate() {
+        let ms: Vec<f64> = runs_of(outcome, i)
+            .flat_map(|r| r.ms.iter().copied())
+            .collect();
+        if ms.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "| {} | {:.1} | {:.1} |",
+            arm_name(plan, i),
+            median(&ms),
+            quantile(&ms, 0.95)
+        );
+    }
+    s
+}
+
+fn write_t_tests(s: &mut String, plan: &Plan, outcome: &Outcome, comps: &[Comparison]) {
+    let k = comps.len();
+    let _ = writeln!(s, "\n## Paired t-tests over (run, query) pairs\n");
+    let _ = writeln!(
+        s,
+        "As in the paper (Sec. VI, \"Results\"): every query of every run is one pair, so 10 runs \
+         × 200 queries give t(1999). Two-sided p.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| comparison | pairs | mean Δm | t(df) | p | Bonferroni p (×{k}) |\n| --- | --- | --- | --- | --- | --- |"
+    );
+    for c in comps {
+        let name = format!(
+            "{} vs {}",
+            arm_name(plan, c.active),
+            plan.arms[c.other].method_label()
+        );
+        match compare_all_queries(outcome, c.active, c.other) {
+            Some(t) => {
+                let _ = writeln!(
+                    s,
+                    "| {name} | {} | {:+.4} | {} | {} | {} |",
+                    t.n,
+                    t.mean_diff,
+                    fmt_t(&t),
+                    fmt_p(t.p),
+                    fmt_p((t.p * k as f64).min(1.0))
+                );
+            }
+            None => {
+                let _ = writeln!(s, "| {name} | 0 | — | — | — | — |");
+            }
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\nBonferroni: with {k} test{} the family-wise α = 0.05 asks each p to be below {:.4}; \
+         the last column is p × {k}, capped at 1.",
+        if k == 1 { "" } else { "s" },
+        0.05 / k as f64
+    );
+    let _ = writeln!(
+        s,
+        "The pairs are not independent (the queries of one run share its posterior), so these \
+         p-values overstate the evidence; the per-checkpoint tests over runs below do not share \
+         this flaw."
+    );
+}
+
+fn write_active_vs_non_synthesis(
+    s: &mut String,
+    plan: &Plan,
+    outcome: &Outcome,
+    comps: &[Comparison],
+    cps: &[usize],
+) {
+    let ns: Vec<&Comparison> = comps
+        .iter()
+        .filter(|c| plan.arms[c.other].method() == Method::NonSynthesis)
+        .collect();
+    if ns.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "\n## Where active stands against non-synthesis\n");
+    let _ = writeln!(
+        s,
+        "Per checkpoint, a paired t-test over runs (two-sided, α = 0.05). The original code ties \
+         non-synthesis after 25 queries (reference: 0.856 vs 0.863 at 199).\n"
+    );
+    for c in ns {
+        let space = match plan.arms[c.active].space() {
+            QuerySpace::Trajectories => "",
+            QuerySpace::Features => " (feature-space queries)",
+        };
+        let _ = writeln!(s, "{}{space}:", arm_name(plan, c.active));
+        for &q in cps {
+            let (ma, _) = mean_sd(&m_at(outcome, c.active, q));
+            let (mb, _) = mean_sd(&m_at(outcome, c.other, q));
+            let verdict = match compare_at(outcome, c.active, c.other, q) {
+                Some(t) if t.p < 0.05 && t.mean_diff > 0.0 => {
+                    format!("**leads** ({}, p = {})", fmt_t(&t), fmt_p(t.p))
+                }
+                Some(t) if t.p < 0.05 => {
+                    format!("**trails** ({}, p = {})", fmt_t(&t), fmt_p(t.p))
+                }
+                Some(t) => format!(
+                    "**ties**: no significant difference ({}, p = {})",
+                    fmt_t(&t),
+                    fmt_p(t.p)
+                ),
+                None => "cannot be tested (fewer than 2 paired runs)".into(),
+            };
+            let _ = writeln!(
+                s,
+                "- after {q} answers: m = {ma:.3} against {mb:.3} (Δ = {:+.3}); active {verdict}.",
+                ma - mb
+            );
+        }
+    }
+}
+
+fn join_and(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checkpoints_keep_the_last_query() {
+        assert_eq!(checkpoints(&[25, 50, 100], 200), [25, 50, 100, 200]);
+        assert_eq!(checkpoints(&[25, 50, 100], 10), [10]);
+        assert_eq!(checkpoints(&[10, 20, 200], 200), [10, 20, 200]);
+        assert_eq!(
+            join_and(&["a".into(), "b".into(), "c".into()]),
+            "a, b and c"
+        );
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+    }
+}
