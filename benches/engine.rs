@@ -54,7 +54,8 @@ fn benches(c: &mut Criterion) {
             world: &cfg.world,
             bounds: &cfg.bounds,
             samples: &samples,
-            rule: cfg.rule,
+            model: cfg.model,
+            acquisition: cfg.synthesis.acquisition,
             answers,
         };
         let mut k = 0u64;
@@ -75,7 +76,8 @@ fn benches(c: &mut Criterion) {
                         world: &cfg.world,
                         bounds: &cfg.bounds,
                         samples: &s,
-                        rule: cfg.rule,
+                        model: cfg.model,
+                        acquisition: cfg.synthesis.acquisition,
                         answers,
                     };
                     black_box(synthesis.generate(&ctx, &mut Stream::new(2, Purpose::Query, k)))

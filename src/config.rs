@@ -4,8 +4,8 @@
 use crate::elicit::EngineConfig;
 use crate::input_error::{InputError, line_of_key};
 use crate::optim;
-use crate::query::{Method, SynthesisConfig};
-use crate::reward::{SamplerConfig, UpdateRule, Weights, norm};
+use crate::query::{Acquisition, Method, SynthesisConfig};
+use crate::reward::{AnswerModel, Param, SamplerConfig, UpdateRule, Weights, norm};
 use crate::teacher::Teacher;
 use crate::world::{Bounds, Dynamics, Road, World};
 use serde::{Deserialize, Serialize};
@@ -53,6 +53,13 @@ impl Default for WorldSection {
 #[serde(deny_unknown_fields, default)]
 pub struct PosteriorSection {
     pub update: String,
+    pub beta: f64,
+    pub learn_beta: bool,
+    pub beta_log_sd: f64,
+    pub tie_margin: f64,
+    pub learn_tie_margin: bool,
+    pub tie_margin_log_sd: f64,
+    pub lapse: f64,
     pub samples: usize,
     pub burn_in: usize,
     pub thin: usize,
@@ -61,15 +68,23 @@ pub struct PosteriorSection {
 }
 
 impl Default for PosteriorSection {
+    /// drivepref's defaults, the best combination measured (README, "Asking fewer questions"):
+    /// the logistic model (eq. 8) with β = 30, ties with δ = 1, a 10 % lapse, and a shorter
+    /// chain (M = 1000, thin 5, burn-in 500), which information gain needs no more than.
     fn default() -> Self {
-        let s = SamplerConfig::default();
         PosteriorSection {
-            update: UpdateRule::Hinge.name().into(),
-            samples: s.samples,
-            burn_in: s.burn_in,
-            thin: s.thin,
-            adapt_interval: s.adapt_interval,
-            initial_sd: s.initial_sd,
+            update: UpdateRule::Logistic.name().into(),
+            beta: 30.0,
+            learn_beta: false,
+            beta_log_sd: 1.0,
+            tie_margin: 1.0,
+            learn_tie_margin: false,
+            tie_margin_log_sd: 1.0,
+            lapse: 0.1,
+            samples: 1000,
+            burn_in: 500,
+            thin: 5,
+            ..PosteriorSection::paper()
         }
     }
 }
@@ -77,6 +92,7 @@ impl Default for PosteriorSection {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SynthesisSection {
+    pub acquisition: String,
     pub restarts: usize,
     pub max_iters: u64,
     pub tol_grad: f64,
@@ -89,6 +105,8 @@ impl Default for SynthesisSection {
     fn default() -> Self {
         let s = SynthesisConfig::default();
         SynthesisSection {
+            // Measured best (README): the paper's volume removal is one preset away.
+            acquisition: Acquisition::Information.name().into(),
             restarts: s.restarts,
             max_iters: s.optimizer.max_iters,
             tol_grad: s.optimizer.tol_grad,
@@ -126,6 +144,7 @@ impl Default for OracleSection {
 pub struct TuiSection {
     pub queries: usize,
     pub plot: String,
+    pub stop_below_bits: f64,
 }
 
 impl Default for TuiSection {
@@ -133,6 +152,7 @@ impl Default for TuiSection {
         TuiSection {
             queries: 20,
             plot: "ascii".into(),
+            stop_below_bits: 0.05,
         }
     }
 }
@@ -168,6 +188,8 @@ pub struct OracleConfig {
 pub struct TuiConfig {
     pub queries: usize,
     pub plot: PlotStyle,
+    /// Suggest stopping once the best next query is expected to teach less than this (bits).
+    pub stop_below_bits: f64,
 }
 
 /// A checked configuration.
@@ -214,7 +236,75 @@ fn normalized(w: &[f64]) -> Result<Weights, String> {
     Ok(arr.map(|x| x / n))
 }
 
+/// The named presets of `--preset`.
+pub const PRESETS: [&str; 2] = ["default", "paper"];
+
+/// The learner's settings a preset fixes: the answer model, the acquisition and the sampler.
+#[derive(Clone, Debug, PartialEq)]
+struct LearnerSettings {
+    posterior: PosteriorSection,
+    acquisition: String,
+}
+
+impl LearnerSettings {
+    /// The paper's exact method (Sec. IV–VI, and the original code's sampler settings).
+    fn paper() -> Self {
+        LearnerSettings {
+            posterior: PosteriorSection::paper(),
+            acquisition: Acquisition::Volume.name().into(),
+        }
+    }
+
+    /// drivepref's defaults: the best combination measured (README, "Asking fewer questions").
+    fn default_settings() -> Self {
+        LearnerSettings {
+            posterior: PosteriorSection::default(),
+            acquisition: SynthesisSection::default().acquisition,
+        }
+    }
+}
+
+impl PosteriorSection {
+    /// The paper's: eq. 14, β = 1, strict answers, no lapse, M = 2000, thin 10, burn-in 1000.
+    pub fn paper() -> Self {
+        let s = SamplerConfig::default();
+        PosteriorSection {
+            update: UpdateRule::Hinge.name().into(),
+            beta: 1.0,
+            learn_beta: false,
+            beta_log_sd: 1.0,
+            tie_margin: 0.0,
+            learn_tie_margin: false,
+            tie_margin_log_sd: 1.0,
+            lapse: 0.0,
+            samples: s.samples,
+            burn_in: s.burn_in,
+            thin: s.thin,
+            adapt_interval: s.adapt_interval,
+            initial_sd: s.initial_sd,
+        }
+    }
+}
+
 impl Config {
+    /// Set the learner's settings (answer model, acquisition, sampler) to those of a preset;
+    /// everything else (world, oracle, TUI, synthesis limits) stays. Err names the presets.
+    pub fn apply_preset(&mut self, name: &str) -> Result<(), String> {
+        let l = match name {
+            "paper" => LearnerSettings::paper(),
+            "default" => LearnerSettings::default_settings(),
+            _ => {
+                return Err(format!(
+                    "unknown preset `{name}`: expected {}",
+                    PRESETS.join(" or ")
+                ));
+            }
+        };
+        self.posterior = l.posterior;
+        self.synthesis.acquisition = l.acquisition;
+        Ok(())
+    }
+
     /// Read and parse a config file (not yet checked).
     pub fn load(path: &Path) -> Result<(Config, String), InputError> {
         let shown = path.display().to_string();
@@ -268,11 +358,76 @@ impl Config {
                 ),
             )
         })?;
+        positive("posterior", "beta", p.beta)?;
+        positive("posterior", "beta_log_sd", p.beta_log_sd)?;
+        positive("posterior", "tie_margin_log_sd", p.tie_margin_log_sd)?;
+        if !(p.tie_margin.is_finite() && p.tie_margin >= 0.0) {
+            return Err(err(
+                "posterior",
+                "tie_margin",
+                format!("must be ≥ 0, got {}", p.tie_margin),
+            ));
+        }
+        if p.learn_tie_margin && p.tie_margin <= 0.0 {
+            return Err(err(
+                "posterior",
+                "tie_margin",
+                "must be > 0 when learn_tie_margin = true (it is the prior median)".into(),
+            ));
+        }
+        if !(p.lapse.is_finite() && (0.0..1.0).contains(&p.lapse)) {
+            return Err(err(
+                "posterior",
+                "lapse",
+                format!("must be in [0, 1), got {}", p.lapse),
+            ));
+        }
+        if rule == UpdateRule::Hinge && (p.tie_margin > 0.0 || p.learn_tie_margin) {
+            return Err(err(
+                "posterior",
+                "tie_margin",
+                "needs update = \"logistic\": the hinge (eq. 14) has no tie model".into(),
+            ));
+        }
+        let param = |value: f64, learn: bool, log_sd: f64| {
+            if learn {
+                Param::Learned {
+                    median: value,
+                    log_sd,
+                }
+            } else {
+                Param::Fixed(value)
+            }
+        };
+        let model = AnswerModel {
+            rule,
+            beta: param(p.beta, p.learn_beta, p.beta_log_sd),
+            delta: param(p.tie_margin, p.learn_tie_margin, p.tie_margin_log_sd),
+            lapse: p.lapse,
+        };
         at_least_one("posterior", "samples", p.samples as u64)?;
         at_least_one("posterior", "thin", p.thin as u64)?;
         at_least_one("posterior", "adapt_interval", p.adapt_interval as u64)?;
         positive("posterior", "initial_sd", p.initial_sd)?;
         let s = &self.synthesis;
+        let acquisition = Acquisition::parse(&s.acquisition).ok_or_else(|| {
+            err(
+                "synthesis",
+                "acquisition",
+                format!(
+                    "unknown acquisition `{}`: expected volume (eq. 9) or information",
+                    s.acquisition
+                ),
+            )
+        })?;
+        if acquisition == Acquisition::Information && rule == UpdateRule::Hinge {
+            return Err(err(
+                "synthesis",
+                "acquisition",
+                "information needs posterior.update = \"logistic\": the hinge is not a probability"
+                    .into(),
+            ));
+        }
         at_least_one("synthesis", "max_iters", s.max_iters)?;
         at_least_one("synthesis", "planner_max_iters", s.planner_max_iters)?;
         at_least_one("synthesis", "candidates", s.candidates as u64)?;
@@ -313,6 +468,13 @@ impl Config {
         at_least_one("oracle", "queries", o.queries as u64)?;
         let t = &self.tui;
         at_least_one("tui", "queries", t.queries as u64)?;
+        if !(t.stop_below_bits.is_finite() && t.stop_below_bits >= 0.0) {
+            return Err(err(
+                "tui",
+                "stop_below_bits",
+                format!("must be ≥ 0, got {}", t.stop_below_bits),
+            ));
+        }
         let plot = PlotStyle::parse(&t.plot).ok_or_else(|| {
             err(
                 "tui",
@@ -336,7 +498,7 @@ impl Config {
                     road: Road::default(),
                 },
                 bounds: Bounds::default(),
-                rule,
+                model,
                 sampler: SamplerConfig {
                     samples: p.samples,
                     burn_in: p.burn_in,
@@ -345,6 +507,7 @@ impl Config {
                     initial_sd: p.initial_sd,
                 },
                 synthesis: SynthesisConfig {
+                    acquisition,
                     restarts: s.restarts,
                     optimizer,
                     planner: optim::Settings {
@@ -365,6 +528,7 @@ impl Config {
             tui: TuiConfig {
                 queries: t.queries,
                 plot,
+                stop_below_bits: t.stop_below_bits,
             },
             raw: self.clone(),
         })
@@ -403,19 +567,19 @@ mod tests {
         let (_, text) = shipped();
         let cases = [
             (
-                text.replace("thin = 10", "thin = 10\nthinn = 3"),
+                text.replace("thin = 5", "thin = 5\nthinn = 3"),
                 "posterior.thinn",
             ),
             (
-                text.replace("samples = 2000", "samples = \"many\""),
+                text.replace("samples = 1000", "samples = \"many\""),
                 "posterior.samples",
             ),
             (
-                text.replace("samples = 2000", "samples = -5"),
+                text.replace("samples = 1000", "samples = -5"),
                 "posterior.samples",
             ),
             (
-                text.replace("samples = 2000", "samples = 0"),
+                text.replace("samples = 1000", "samples = 0"),
                 "posterior.samples",
             ),
             (

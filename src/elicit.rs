@@ -5,8 +5,8 @@ use crate::query::{
     Context, Method, Query, QueryGenerator, QuerySpace, SynthesisConfig, make_generator,
 };
 use crate::reward::{
-    AdaptiveMetropolis, Answer, Comparison, Posterior, SamplerConfig, Samples, UpdateRule, Weights,
-    alignment,
+    AdaptiveMetropolis, Answer, AnswerModel, Comparison, Posterior, SamplerConfig, Samples,
+    Weights, alignment,
 };
 use crate::rng::{Purpose, Stream};
 use crate::world::{Bounds, World};
@@ -17,7 +17,8 @@ use std::time::Instant;
 pub struct EngineConfig {
     pub world: World,
     pub bounds: Bounds,
-    pub rule: UpdateRule,
+    /// How answers are modelled (the update rule, β, δ, lapse).
+    pub model: AnswerModel,
     pub sampler: SamplerConfig,
     pub synthesis: SynthesisConfig,
     pub method: Method,
@@ -27,11 +28,22 @@ pub struct EngineConfig {
 }
 
 impl Default for EngineConfig {
+    /// The compiled-in defaults of `config.toml` (drivepref's measured best).
     fn default() -> Self {
+        crate::config::Config::default()
+            .validate("defaults", "")
+            .map(|v| v.engine)
+            .unwrap_or_else(|_| EngineConfig::paper())
+    }
+}
+
+impl EngineConfig {
+    /// The paper's method with the original code's settings (`--preset paper`).
+    pub fn paper() -> Self {
         EngineConfig {
             world: World::default(),
             bounds: Bounds::default(),
-            rule: UpdateRule::Hinge,
+            model: AnswerModel::PAPER,
             sampler: SamplerConfig::default(),
             synthesis: SynthesisConfig::default(),
             method: Method::Active,
@@ -119,11 +131,12 @@ impl Elicitation {
         );
         Elicitation {
             sampler: AdaptiveMetropolis::new(config.sampler),
-            posterior: Posterior::prior(config.rule),
+            posterior: Posterior::prior(config.model),
             config,
             generator,
             samples: Samples {
                 w: Vec::new(),
+                params: Vec::new(),
                 acceptance: 0.0,
             },
             asked: Vec::new(),
@@ -152,7 +165,8 @@ impl Elicitation {
             world: &self.config.world,
             bounds: &self.config.bounds,
             samples: &self.samples,
-            rule: self.config.rule,
+            model: self.config.model,
+            acquisition: self.config.synthesis.acquisition,
             answers: self.posterior.len(),
         };
         let mut rng = Stream::new(
@@ -240,8 +254,42 @@ impl Elicitation {
         &self.config
     }
 
+    /// The posterior predictive probability of `answer` to `query` under the current samples
+    /// (before the answer is added). Skips are certain (1).
+    pub fn answer_probability(&self, query: &Query, answer: Answer) -> f64 {
+        let p = crate::query::predictive(&self.samples, &self.config.model, &query.psi);
+        match answer {
+            Answer::A => p[0],
+            Answer::B => p[1],
+            Answer::Equal => p[2],
+            Answer::Skip => 1.0,
+        }
+    }
+
+    /// The expected information (bits) an answer to `query` would give: the stopping advice.
+    pub fn expected_information(&self, query: &Query) -> f64 {
+        crate::query::expected_information(&self.samples, &self.config.model, &query.psi)
+    }
+
     /// m (eq. 18) of the current samples against `w_true`.
     pub fn alignment(&self, w_true: &Weights) -> f64 {
         alignment(&self.samples.w, w_true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_the_paper_preset_is_paper() {
+        let cfg = crate::config::Config::default()
+            .validate("defaults", "")
+            .expect("the compiled-in defaults are valid");
+        assert_eq!(EngineConfig::default(), cfg.engine);
+        let mut paper = crate::config::Config::default();
+        paper.apply_preset("paper").expect("preset");
+        let paper = paper.validate("defaults", "").expect("valid");
+        assert_eq!(paper.engine, EngineConfig::paper());
     }
 }

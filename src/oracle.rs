@@ -23,8 +23,12 @@ pub struct StepReport {
     pub psi: Weights,
     /// Milliseconds for this query: posterior sampling plus generation.
     pub ms: f64,
-    /// The generator's objective value (volume removal, eq. 9) for this query.
+    /// The generator's objective value (its acquisition function) for this query.
     pub objective: f64,
+    /// The expected information of this query before it was answered, in bits.
+    pub information_bits: f64,
+    /// The posterior predictive probability of the answer given, before it was added.
+    pub answer_probability: f64,
 }
 
 /// The figures of a whole run.
@@ -71,6 +75,8 @@ pub fn run(
         }
         let mut rng = Stream::new(seed, Purpose::Teacher, k as u64);
         let answer = teacher.answer(&engine.config().world, w_true, &query, &mut rng);
+        let information_bits = engine.expected_information(&query);
+        let answer_probability = engine.answer_probability(&query, answer);
         engine.answer(answer);
         let m = engine.alignment(w_true);
         log.record(&Event::Answer {
@@ -79,6 +85,7 @@ pub fn run(
             response_ms: 0.0,
             posterior_mean: engine.samples().mean(),
             m: Some(m),
+            probability: Some(answer_probability),
         })?;
         times.push(timing.total_ms());
         let report = StepReport {
@@ -88,6 +95,8 @@ pub fn run(
             psi: query.psi,
             ms: timing.total_ms(),
             objective: query.objective,
+            information_bits,
+            answer_probability,
         };
         if on_step(&report, engine).is_break() {
             return Ok(summarize(engine, w_true, &times));

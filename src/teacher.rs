@@ -13,12 +13,13 @@ pub enum Teacher {
     Ideal,
     /// The ideal answer, flipped with probability P (the original oracle's 1 − P noise).
     Flip(f64),
-    /// A with probability σ(B · w_true·(Φ_A − Φ_B)), on the unclipped feature difference.
-    Boltzmann(f64),
+    /// A with probability σ(B · w_true·(Φ_A − Φ_B)), on the unclipped feature difference; with a
+    /// tie threshold T > 0 (`boltzmann:B:T`), "about equal" whenever |w_true·(Φ_A − Φ_B)| < T.
+    Boltzmann(f64, f64),
 }
 
 impl Teacher {
-    /// Parse `ideal`, `flip:P` (0 ≤ P ≤ 1) or `boltzmann:B` (B > 0).
+    /// Parse `ideal`, `flip:P` (0 ≤ P ≤ 1), `boltzmann:B` (B > 0) or `boltzmann:B:T` (T ≥ 0).
     pub fn parse(s: &str) -> Result<Self, String> {
         let (kind, arg) = match s.split_once(':') {
             Some((k, a)) => (k, Some(a)),
@@ -43,11 +44,16 @@ impl Teacher {
                 }
             }
             "boltzmann" => {
-                let b = number(arg)?;
-                if b > 0.0 {
-                    Ok(Teacher::Boltzmann(b))
-                } else {
+                let (b, t) = match arg.and_then(|a| a.split_once(':')) {
+                    Some((b, t)) => (number(Some(b))?, number(Some(t))?),
+                    None => (number(arg)?, 0.0),
+                };
+                if b <= 0.0 {
                     Err(format!("boltzmann rationality {b} must be > 0"))
+                } else if t < 0.0 {
+                    Err(format!("boltzmann tie threshold {t} must be ≥ 0"))
+                } else {
+                    Ok(Teacher::Boltzmann(b, t))
                 }
             }
             _ => Err(format!(
@@ -78,12 +84,16 @@ impl Teacher {
                     ideal
                 }
             }
-            Teacher::Boltzmann(beta) => {
+            Teacher::Boltzmann(beta, tie) => {
                 let diff = query
                     .query_vars()
                     .map(|v| v.raw_difference(world))
                     .unwrap_or(query.psi);
-                if rng.bernoulli(logistic(beta * dot(w_true, &diff))) {
+                let r = dot(w_true, &diff);
+                if r.abs() < tie {
+                    return Answer::Equal;
+                }
+                if rng.bernoulli(logistic(beta * r)) {
                     Answer::A
                 } else {
                     Answer::B
@@ -94,10 +104,7 @@ impl Teacher {
 }
 
 fn flip(a: Answer) -> Answer {
-    match a {
-        Answer::A => Answer::B,
-        Answer::B => Answer::A,
-    }
+    a.flipped()
 }
 
 impl fmt::Display for Teacher {
@@ -105,7 +112,8 @@ impl fmt::Display for Teacher {
         match self {
             Teacher::Ideal => write!(f, "ideal"),
             Teacher::Flip(p) => write!(f, "flip:{p}"),
-            Teacher::Boltzmann(b) => write!(f, "boltzmann:{b}"),
+            Teacher::Boltzmann(b, t) if *t > 0.0 => write!(f, "boltzmann:{b}:{t}"),
+            Teacher::Boltzmann(b, _) => write!(f, "boltzmann:{b}"),
         }
     }
 }
@@ -119,13 +127,26 @@ mod tests {
     fn parsing() {
         assert_eq!(Teacher::parse("ideal"), Ok(Teacher::Ideal));
         assert_eq!(Teacher::parse("flip:0.1"), Ok(Teacher::Flip(0.1)));
-        assert_eq!(Teacher::parse("boltzmann:20"), Ok(Teacher::Boltzmann(20.0)));
+        assert_eq!(
+            Teacher::parse("boltzmann:20"),
+            Ok(Teacher::Boltzmann(20.0, 0.0))
+        );
+        assert_eq!(
+            Teacher::parse("boltzmann:20:0.05"),
+            Ok(Teacher::Boltzmann(20.0, 0.05))
+        );
+        assert_eq!(
+            Teacher::Boltzmann(20.0, 0.05).to_string(),
+            "boltzmann:20:0.05"
+        );
         for bad in [
             "",
             "flip",
             "flip:2",
             "flip:x",
             "boltzmann:-1",
+            "boltzmann:3:-1",
+            "boltzmann:3:x",
             "ideal:3",
             "oracle",
         ] {
@@ -154,5 +175,16 @@ mod tests {
             Teacher::Ideal.answer(&world, &w, &q, &mut Stream::new(1, Purpose::Teacher, 0)),
             Answer::A
         );
+        // A feature-space query (no trajectories): w_true·ψ = 0.5, so under a tie threshold of
+        // 0.6 it is "about equal", under 0.4 it is not.
+        let q = Query {
+            vars: Vec::new(),
+            ..q
+        };
+        let mut rng = Stream::new(1, Purpose::Teacher, 0);
+        let tie = Teacher::Boltzmann(20.0, 0.6).answer(&world, &w, &q, &mut rng);
+        assert_eq!(tie, Answer::Equal);
+        let no_tie = Teacher::Boltzmann(20.0, 0.4).answer(&world, &w, &q, &mut rng);
+        assert_ne!(no_tie, Answer::Equal);
     }
 }

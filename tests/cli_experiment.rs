@@ -127,7 +127,7 @@ fn tiny_experiment_writes_every_file_and_its_t_test_is_right() {
         "checkpoints 5 and the last:\n{summary}"
     );
     assert!(summary.contains("the machine has"));
-    assert!(summary.contains("| default | ideal | active | 2 |"));
+    assert!(summary.contains("| paper | ideal | active | 2 | 0.0 % |"));
 
     // The figures: valid SVG, axes labelled, one line and one legend entry per method.
     let (texts, lines) = svg_texts(&out.join("convergence.svg"));

@@ -108,7 +108,7 @@ fn assert_input_error(o: &std::process::Output, parts: &[&str]) {
 
 #[test]
 fn config_with_an_unknown_key() {
-    let path = config_with("thin = 10", "thin = 10\nthinning = 4");
+    let path = config_with("thin = 5", "thin = 5\nthinning = 4");
     let line = line_of(&path, "thinning");
     let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
     assert_input_error(
@@ -138,7 +138,7 @@ fn config_with_a_wrong_type() {
 
 #[test]
 fn config_with_a_negative_sample_count() {
-    let path = config_with("samples = 2000", "samples = -5");
+    let path = config_with("samples = 1000", "samples = -5");
     let line = line_of(&path, "samples = -5");
     let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
     assert_input_error(
@@ -153,7 +153,7 @@ fn config_with_a_negative_sample_count() {
 
 #[test]
 fn config_with_an_out_of_range_value() {
-    let path = config_with("thin = 10", "thin = 0");
+    let path = config_with("thin = 5", "thin = 0");
     let line = line_of(&path, "thin = 0");
     let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
     assert_input_error(&o, &[&format!(":{line}:"), "posterior.thin", "≥ 1"]);

@@ -6,7 +6,15 @@ mod common;
 use common::*;
 
 fn final_m(method: &str, seed: u64) -> f64 {
-    let o = run(&["oracle", "--method", method, "--seed", &seed.to_string()]);
+    let o = run(&[
+        "oracle",
+        "--preset",
+        "paper",
+        "--method",
+        method,
+        "--seed",
+        &seed.to_string(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     let last = out.lines().last().expect("final line");

@@ -2,6 +2,7 @@
 
 use drivepref::config::PlotStyle;
 use drivepref::elicit::{Elicitation, EngineConfig};
+use drivepref::reward::Answer;
 use drivepref::session::NullLog;
 use drivepref::tui::app::{App, Message, Screen};
 use drivepref::tui::view::draw;
@@ -97,7 +98,10 @@ fn elicitation_screen() {
     }
     // Undo goes back to query 2, identical to the one shown before.
     h.key(KeyCode::Char('u'));
-    assert_eq!(h.app.query, second);
+    let query_of = |v: &Option<drivepref::tui::worker::QueryView>| {
+        v.as_ref().map(|q| (q.index, q.query.clone()))
+    };
+    assert_eq!(query_of(&h.app.query), query_of(&second));
     assert!(h.screen(80, 24).contains("query 2 of 20"));
 }
 
@@ -192,4 +196,86 @@ fn quit_asks_first_and_keys_act_on_press_only() {
     h.key(KeyCode::Char('q'));
     h.key(KeyCode::Char('y'));
     assert!(h.app.quit);
+}
+
+/// The side panel's text, unwrapped: the last pane of every row, joined, whitespace collapsed.
+fn side_text(screen: &str) -> String {
+    let text: Vec<&str> = screen
+        .lines()
+        .filter_map(|row| {
+            row.rsplit_once("||")
+                .map(|(_, side)| side.trim_end_matches('|'))
+        })
+        .collect();
+    text.join(" ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[test]
+fn about_equal_and_skip_are_answers_and_surprises_are_flagged() {
+    let mut h = Harness::new(20);
+    h.key(KeyCode::Char('='));
+    h.key(KeyCode::Char('s'));
+    assert_eq!(h.app.query.as_ref().map(|q| q.index), Some(3));
+    let answers: Vec<Answer> = h.task.engine.history().map(|(_, a)| a).collect();
+    assert_eq!(answers, [Answer::Equal, Answer::Skip]);
+    // The previous answer comes back with how likely the posterior found it.
+    let (answer, p) = h
+        .app
+        .query
+        .as_ref()
+        .and_then(|q| q.previous)
+        .expect("previous answer");
+    assert_eq!((answer, p), (Answer::Skip, 1.0));
+    h.key(KeyCode::Char('a'));
+    let (_, p) = h
+        .app
+        .query
+        .as_ref()
+        .and_then(|q| q.previous)
+        .expect("previous");
+    assert!(p > 0.0 && p < 1.0, "{p}");
+    assert!(!h.screen(80, 24).contains("contradicts"));
+    // An answer the posterior gave p < 0.1 is flagged with an offer to undo.
+    if let Some(q) = h.app.query.as_mut() {
+        q.previous = Some((Answer::B, 0.04));
+    }
+    let s = side_text(&h.screen(120, 40));
+    assert!(
+        s.contains(
+            "Your last answer (B) contradicts the others (p = 0.04). A slip? Press u to undo it."
+        ),
+        "{s}"
+    );
+}
+
+#[test]
+fn stopping_advice_and_finishing_early() {
+    let mut h = Harness::new(20);
+    h.key(KeyCode::Char('a'));
+    let bits = h
+        .app
+        .query
+        .as_ref()
+        .map(|q| q.information_bits)
+        .expect("query");
+    assert!(bits > 0.0 && bits <= 1.0 + 1e-9, "{bits}");
+    assert!(side_text(&h.screen(80, 24)).contains(&format!("worth {bits:.2} bits")));
+    assert!(!h.app.suggests_stopping());
+    // Below ε the side panel suggests stopping, and f goes to the ratings.
+    h.app.stop_below_bits = 10.0;
+    assert!(h.app.suggests_stopping());
+    assert!(
+        side_text(&h.screen(120, 40)).contains(
+            "You can stop: the next answer would teach under 10 bits. Press f to finish."
+        )
+    );
+    h.key(KeyCode::Char('f'));
+    assert!(
+        matches!(h.app.screen, Screen::Likert(0)),
+        "{:?}",
+        h.app.screen
+    );
 }

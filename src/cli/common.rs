@@ -19,6 +19,10 @@ pub struct EngineArgs {
     /// Number of queries.
     #[arg(long, value_name = "N")]
     pub queries: Option<usize>,
+    /// Learner settings by name, over the config file: `default` (drivepref's measured best)
+    /// or `paper` (the paper's exact method: eq. 14, volume removal, strict answers).
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
 }
 
 /// Overrides of the oracle section, checked one flag at a time.
@@ -44,6 +48,10 @@ pub fn resolve(
     };
     // The file must be valid on its own: its errors name its lines.
     cfg.validate(&source, &text)?;
+    if let Some(name) = &args.preset {
+        cfg.apply_preset(name)
+            .map_err(|e| InputError::flag("--preset", e))?;
+    }
     if let Some(seed) = args.seed {
         cfg.oracle.seed = seed;
     }

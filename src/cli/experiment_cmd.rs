@@ -46,6 +46,11 @@ pub struct ExperimentArgs {
     /// Worker threads (default: one per core).
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
+    /// Settings to compare, comma-separated: preset names (default, paper) or config files.
+    /// Each is a group of arms. Without it, the --config/--preset settings alone, and without
+    /// those the paper's (`--preset paper`): the experiment reproduces Sec. VI by default.
+    #[arg(long, value_name = "LIST")]
+    presets: Option<String>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -77,12 +82,54 @@ fn settings(args: &ExperimentArgs) -> Result<Vec<(String, ValidConfig)>, InputEr
         w_true: args.w_true.clone(),
         ..OracleOverrides::default()
     };
-    let cfg = resolve(&args.engine, &overrides, false)?;
-    let name = match &args.engine.config {
-        Some(p) => p.display().to_string(),
-        None => "default".to_string(),
+    let Some(list) = &args.presets else {
+        // The experiment reproduces the paper: with no settings named, it runs the paper's.
+        let mut engine = args.engine.clone();
+        if engine.preset.is_none() && engine.config.is_none() {
+            engine.preset = Some("paper".into());
+        }
+        let cfg = resolve(&engine, &overrides, false)?;
+        let name = match (&engine.preset, &engine.config) {
+            (Some(p), _) => p.clone(),
+            (None, Some(p)) => p.display().to_string(),
+            (None, None) => "default".to_string(),
+        };
+        return Ok(vec![(name, cfg)]);
     };
-    Ok(vec![(name, cfg)])
+    let items = parse_list("--presets", list, |s| Ok(s.to_string()))?;
+    items
+        .into_iter()
+        .map(|item| {
+            let engine = if drivepref::config::PRESETS.contains(&item.as_str()) {
+                EngineArgs {
+                    preset: Some(item.clone()),
+                    ..args.engine.clone()
+                }
+            } else {
+                let path = PathBuf::from(&item);
+                if !path.is_file() {
+                    return Err(InputError::flag(
+                        "--presets",
+                        format!(
+                            "`{item}` is neither a preset ({}) nor a config file",
+                            drivepref::config::PRESETS.join(", ")
+                        ),
+                    ));
+                }
+                EngineArgs {
+                    config: Some(path),
+                    preset: None,
+                    ..args.engine.clone()
+                }
+            };
+            let cfg = resolve(&engine, &overrides, false)?;
+            let name = Path::new(&item)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or(item);
+            Ok((name, cfg))
+        })
+        .collect()
 }
 
 /// Turn the arguments into the plan: settings × teachers × methods (× query spaces).

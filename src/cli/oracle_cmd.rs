@@ -41,15 +41,18 @@ fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::R
             out,
             "{}",
             json!({"query": step.query, "m": step.m, "answer": step.answer.letter(),
-                   "psi": step.psi, "ms": step.ms, "objective": step.objective})
+                   "psi": step.psi, "ms": step.ms, "objective": step.objective,
+                   "information_bits": step.information_bits,
+                   "answer_probability": step.answer_probability})
         )?;
     } else {
         writeln!(
             out,
-            "query {:>3}  m={:.4}  answer={}  ms={:.1}",
+            "query {:>3}  m={:.4}  answer={}  info={:.3}b  ms={:.1}",
             step.query,
             step.m,
             step.answer.letter(),
+            step.information_bits,
             step.ms
         )?;
     }

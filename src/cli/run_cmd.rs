@@ -117,7 +117,8 @@ pub fn run(args: &RunArgs) -> Result<i32, CliError> {
         plot,
         tui::color_enabled(),
         Some(path.display().to_string()),
-    );
+    )
+    .with_stop_below(cfg.tui.stop_below_bits);
     tui::run(task, app).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
     eprintln!("session saved in {}", path.display());
     Ok(0)
@@ -135,7 +136,8 @@ pub fn resume(args: &ResumeArgs) -> Result<i32, CliError> {
         plot,
         tui::color_enabled(),
         Some(args.path.display().to_string()),
-    );
+    )
+    .with_stop_below(r.config.tui.stop_below_bits);
     tui::run(task, app).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
     eprintln!("session saved in {}", args.path.display());
     Ok(0)

@@ -88,6 +88,8 @@ pub struct RunResult {
     pub m: Vec<f64>,
     /// Milliseconds per query (sampling plus generation).
     pub ms: Vec<f64>,
+    /// Answers that differ from the ideal teacher's (sign of w_true·ψ); ties and skips count.
+    pub disagreements: usize,
     /// Samples of the prior (before any answer) and of the final posterior.
     pub prior: Vec<Weights>,
     pub posterior: Vec<Weights>,
@@ -168,6 +170,7 @@ fn run_one(
     let prior = engine.samples().w.clone();
     let mut m = Vec::with_capacity(plan.queries);
     let mut ms = Vec::with_capacity(plan.queries);
+    let mut disagreements = 0usize;
     let summary = oracle::run(
         &mut engine,
         &a.teacher,
@@ -178,6 +181,12 @@ fn run_one(
         |step, _| {
             m.push(step.m);
             ms.push(step.ms);
+            let ideal = if crate::reward::dot(&plan.w_true, &step.psi) >= 0.0 {
+                crate::reward::Answer::A
+            } else {
+                crate::reward::Answer::B
+            };
+            disagreements += usize::from(step.answer != ideal);
             on_answer();
             if cancel.load(Ordering::Relaxed) {
                 ControlFlow::Break(())
@@ -193,6 +202,7 @@ fn run_one(
         seed,
         m,
         ms,
+        disagreements,
         prior,
         posterior: engine.samples().w.clone(),
     })

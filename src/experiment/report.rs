@@ -157,8 +157,9 @@ pub fn summary(
     let first = &plan.arms[0].engine;
     let _ = writeln!(
         s,
-        "- Posterior: update `{}`, M = {} samples. m is eq. 18 after each answer.",
-        first.rule.name(),
+        "- Posterior: update `{}`, M = {} samples. m is eq. 18 after each answer. \"disagree\" \
+         is the share of answers that differ from the ideal teacher's (sign of w_true·ψ).",
+        first.model.rule.name(),
         first.sampler.samples
     );
     if outcome.cancelled {
@@ -176,24 +177,27 @@ pub fn summary(
         "\n## m after {} answers (mean ± sd over runs)\n",
         join_and(&cps.iter().map(|c| c.to_string()).collect::<Vec<_>>())
     );
-    let _ = write!(s, "| setting | teacher | method | runs |");
+    let _ = write!(s, "| setting | teacher | method | runs | disagree |");
     for c in &cps {
         let _ = write!(s, " {c} |");
     }
-    let _ = write!(s, "\n| --- | --- | --- | --- |");
+    let _ = write!(s, "\n| --- | --- | --- | --- | --- |");
     for _ in &cps {
         let _ = write!(s, " --- |");
     }
     let _ = writeln!(s);
     for c in curves {
         let a = &plan.arms[c.arm];
+        let answers: usize = runs_of(outcome, c.arm).map(|r| r.m.len()).sum();
+        let disagree: usize = runs_of(outcome, c.arm).map(|r| r.disagreements).sum();
         let _ = write!(
             s,
-            "| {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {:.1} % |",
             a.setting,
             a.teacher,
             a.method_label(),
-            c.runs
+            c.runs,
+            100.0 * disagree as f64 / answers.max(1) as f64
         );
         for &q in &cps {
             let (m, sd) = mean_sd(&m_at(outcome, c.arm, q));

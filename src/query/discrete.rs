@@ -1,7 +1,7 @@
 //! The non-synthesis baseline (Sec. VI): the best, by the same volume objective, of a fixed set
 //! of random query pairs drawn once per run (original method 6, `sampled_traj_alt`, 50 pairs).
 
-use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars, volume_removal};
+use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars};
 use crate::reward::Weights;
 use crate::rng::{Purpose, Stream};
 use crate::world::{Bounds, QueryVars, World};
@@ -33,7 +33,7 @@ impl QueryGenerator for NonSynthesis {
     fn generate(&mut self, ctx: &Context<'_>, _rng: &mut Stream) -> Query {
         let mut best = (0, f64::NEG_INFINITY);
         for (i, (_, psi)) in self.candidates.iter().enumerate() {
-            let v = volume_removal(&ctx.samples.w, ctx.rule, psi).0;
+            let v = ctx.score(psi).0;
             if v > best.1 {
                 best = (i, v);
             }

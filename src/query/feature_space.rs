@@ -7,7 +7,7 @@
 //! share the worst-case volume removal (eq. 9) of their trajectory counterparts, so the two
 //! panels of Fig. 4 differ only in the query space.
 
-use super::{Context, Query, QueryGenerator, SynthesisConfig, volume_removal};
+use super::{Context, Query, QueryGenerator, SynthesisConfig};
 use crate::optim::maximize_in_box;
 use crate::reward::{W_DIM, Weights, norm};
 use crate::rng::{Purpose, Stream};
@@ -58,7 +58,7 @@ impl QueryGenerator for ActiveFeatures {
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
         let f = |z: &[f64]| {
             let (psi, n) = unit(z);
-            let (v, g) = volume_removal(&ctx.samples.w, ctx.rule, &psi);
+            let (v, g) = ctx.score(&psi);
             let along: f64 = (0..W_DIM).map(|i| g[i] * psi[i]).sum();
             let grad = (0..W_DIM).map(|i| (g[i] - along * psi[i]) / n).collect();
             (v, grad)
@@ -87,7 +87,7 @@ impl QueryGenerator for RandomFeatures {
 
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
         let psi = random_unit(rng);
-        let v = volume_removal(&ctx.samples.w, ctx.rule, &psi).0;
+        let v = ctx.score(&psi).0;
         abstract_query(psi, v, self.name())
     }
 }
@@ -117,7 +117,7 @@ impl QueryGenerator for DiscreteFeatures {
     fn generate(&mut self, ctx: &Context<'_>, _rng: &mut Stream) -> Query {
         let mut best = (self.candidates[0], f64::NEG_INFINITY);
         for psi in &self.candidates {
-            let v = volume_removal(&ctx.samples.w, ctx.rule, psi).0;
+            let v = ctx.score(psi).0;
             if v > best.1 {
                 best = (*psi, v);
             }
@@ -138,6 +138,7 @@ mod tests {
             w: (0..400)
                 .map(|_| std::array::from_fn(|i| if i == 0 { 0.8 } else { 0.1 } * rng.normal()))
                 .collect(),
+            params: Vec::new(),
             acceptance: 1.0,
         }
     }
@@ -149,7 +150,8 @@ mod tests {
             world: &world,
             bounds: &bounds,
             samples: &s,
-            rule: UpdateRule::Hinge,
+            model: UpdateRule::Hinge.into(),
+            acquisition: crate::query::Acquisition::Volume,
             answers: 1,
         };
         let mut rng = Stream::new(4, Purpose::Query, 0);

@@ -7,14 +7,16 @@ pub mod objective;
 pub mod synthesis;
 
 use crate::optim;
-use crate::reward::{Samples, UpdateRule, Weights};
+use crate::reward::{AnswerModel, Samples, Weights};
 use crate::rng::Stream;
 use crate::world::{Bounds, Control, HORIZON, QUERY_DIM, QueryVars, Scenario, World};
 use serde::{Deserialize, Serialize};
 
 pub use discrete::NonSynthesis;
 pub use non_active::NonActive;
-pub use objective::volume_removal;
+pub use objective::{
+    Acquisition, expected_information, information_gain, predictive, volume_removal,
+};
 pub use synthesis::ActiveSynthesis;
 
 /// A query: a scenario and two human control sequences, with its feature difference.
@@ -80,10 +82,18 @@ pub struct Context<'a> {
     pub bounds: &'a Bounds,
     /// Samples of the current posterior.
     pub samples: &'a Samples,
-    /// The update rule, which the objective shares.
-    pub rule: UpdateRule,
+    /// The answer model, which the acquisition shares with the posterior.
+    pub model: AnswerModel,
+    pub acquisition: Acquisition,
     /// Answers so far (0: the posterior is the prior).
     pub answers: usize,
+}
+
+impl Context<'_> {
+    /// The acquisition value of a query with feature difference ψ, and its gradient in ψ.
+    pub fn score(&self, psi: &Weights) -> (f64, Weights) {
+        self.acquisition.evaluate(self.samples, &self.model, psi)
+    }
 }
 
 /// A way of choosing the next query.
@@ -145,6 +155,8 @@ impl QuerySpace {
 /// Settings of the query generators.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SynthesisConfig {
+    /// The acquisition function every generator scores queries by.
+    pub acquisition: Acquisition,
     /// Extra random restarts of active synthesis beyond the original's single start.
     pub restarts: usize,
     /// L-BFGS settings of the 38-variable synthesis.
@@ -158,6 +170,7 @@ pub struct SynthesisConfig {
 impl Default for SynthesisConfig {
     fn default() -> Self {
         SynthesisConfig {
+            acquisition: Acquisition::Volume,
             restarts: 0,
             // Measured (10 seeds, 200 queries, ideal teacher): capping the synthesis at 20
             // L-BFGS iterations gives m = 0.859, against 0.854 at 50 and 0.847 at 100; tighter

@@ -2,7 +2,7 @@
 //! optimal for its own posterior sample; no volume objective is optimised.
 
 use super::synthesis::initial_query;
-use super::{Context, Query, QueryGenerator, SynthesisConfig, volume_removal};
+use super::{Context, Query, QueryGenerator, SynthesisConfig};
 use crate::rng::Stream;
 
 pub struct NonActive {
@@ -23,7 +23,7 @@ impl QueryGenerator for NonActive {
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
         let vars = initial_query(ctx, &self.cfg, rng);
         let psi = vars.psi(ctx.world);
-        let objective = volume_removal(&ctx.samples.w, ctx.rule, &psi).0;
+        let objective = ctx.score(&psi).0;
         Query::new(ctx.world, &vars, objective, self.name())
     }
 }

@@ -1,72 +1,234 @@
-//! The volume-removal objective (eqs. 9, 12, 13), its value and its gradient in ψ.
+//! The acquisition functions: how much a query with feature difference ψ is expected to teach,
+//! estimated on the posterior samples (eqs. 12–13), each with its exact gradient in ψ.
+//! - volume removal (eq. 9), the paper's: min over the answers of E[1 − f_answer(w)];
+//! - information gain (Bıyık et al. 2019, eq. 5): the mutual information I(answer; w) =
+//!   H(E_w P(·|w)) − E_w H(P(·|w)), in bits.
 
-use crate::reward::{UpdateRule, W_DIM, Weights, dot};
+use crate::reward::{Answer, AnswerModel, Samples, W_DIM, Weights, dot};
+use serde::{Deserialize, Serialize};
 
-/// min{ E[1 − f_ψ(w)], E[1 − f_−ψ(w)] } over the samples (eq. 9 with the empirical
+/// Which acquisition function chooses queries.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Acquisition {
+    /// Eq. 9, the paper's.
+    #[default]
+    Volume,
+    /// Mutual information between the answer and w (and β, δ when learned).
+    Information,
+}
+
+impl Acquisition {
+    pub fn name(self) -> &'static str {
+        match self {
+            Acquisition::Volume => "volume",
+            Acquisition::Information => "information",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "volume" => Some(Acquisition::Volume),
+            "information" => Some(Acquisition::Information),
+            _ => None,
+        }
+    }
+
+    /// The value at ψ and its gradient in ψ.
+    pub fn evaluate(self, samples: &Samples, model: &AnswerModel, psi: &Weights) -> (f64, Weights) {
+        match self {
+            Acquisition::Volume => volume_removal(samples, model, psi),
+            Acquisition::Information => information_gain(samples, model, psi),
+        }
+    }
+}
+
+/// min{ E[1 − f_A(w)], E[1 − f_B(w)] } over the samples (eq. 9 with the empirical
 /// distribution of eq. 12, each expectation estimated as in eq. 13), and its gradient in ψ.
 ///
 /// The first term is the volume an answer "A" removes, the second an answer "B". The paper's
 /// mean; the original code's sum differs only by the factor M.
-pub fn volume_removal(samples: &[Weights], rule: UpdateRule, psi: &Weights) -> (f64, Weights) {
-    let mut removed_a = 0.0;
-    let mut removed_b = 0.0;
-    let mut grad_a = [0.0; W_DIM];
-    let mut grad_b = [0.0; W_DIM];
-    for w in samples {
+pub fn volume_removal(samples: &Samples, model: &AnswerModel, psi: &Weights) -> (f64, Weights) {
+    let mut removed = [0.0; 2];
+    let mut grad = [[0.0; W_DIM]; 2];
+    for (i, w) in samples.w.iter().enumerate() {
+        let (beta, delta) = samples.params_of(i, model);
         let y = dot(w, psi);
-        let (ra, da) = rule.removed(y);
-        let (rb, db) = rule.removed(-y);
-        removed_a += ra;
-        removed_b += rb;
-        if da != 0.0 || db != 0.0 {
-            for i in 0..W_DIM {
-                grad_a[i] += da * w[i];
-                grad_b[i] -= db * w[i];
+        for (k, answer) in [Answer::A, Answer::B].into_iter().enumerate() {
+            let (p, dp) = model.prob_and_slope(answer, y, beta, delta);
+            removed[k] += 1.0 - p;
+            if dp != 0.0 {
+                for j in 0..W_DIM {
+                    grad[k][j] -= dp * w[j];
+                }
             }
         }
     }
-    let n = samples.len().max(1) as f64;
-    if removed_a <= removed_b {
-        (removed_a / n, grad_a.map(|g| g / n))
-    } else {
-        (removed_b / n, grad_b.map(|g| g / n))
+    let n = samples.w.len().max(1) as f64;
+    let k = if removed[0] <= removed[1] { 0 } else { 1 };
+    (removed[k] / n, grad[k].map(|g| g / n))
+}
+
+/// I(answer; w) in bits over the samples, and its gradient in ψ. With P_ai = P(a | w_i) and
+/// p̄_a = mean_i P_ai: I = −Σ_a p̄_a log p̄_a + mean_i Σ_a P_ai log P_ai, and, since
+/// Σ_a ∂P_ai = 0, ∂I/∂ψ = mean_i Σ_a (log P_ai − log p̄_a)·∂P_ai/∂y·w_i.
+pub fn information_gain(samples: &Samples, model: &AnswerModel, psi: &Weights) -> (f64, Weights) {
+    let outcomes = model.outcomes();
+    let mut p_bar = [0.0; 3];
+    let mut slope_w = [[0.0; W_DIM]; 3];
+    let mut neg_cond_entropy = 0.0;
+    let mut grad_cond = [0.0; W_DIM];
+    for (i, w) in samples.w.iter().enumerate() {
+        let (beta, delta) = samples.params_of(i, model);
+        let y = dot(w, psi);
+        for (k, &a) in outcomes.iter().enumerate() {
+            let (p, dp) = model.prob_and_slope(a, y, beta, delta);
+            let lp = p.max(1e-300).ln();
+            p_bar[k] += p;
+            neg_cond_entropy += p * lp;
+            for j in 0..W_DIM {
+                slope_w[k][j] += dp * w[j];
+                grad_cond[j] += dp * lp * w[j];
+            }
+        }
     }
+    let n = samples.w.len().max(1) as f64;
+    let mut value = neg_cond_entropy / n;
+    let mut grad = grad_cond.map(|g| g / n);
+    for k in 0..outcomes.len() {
+        let pb = p_bar[k] / n;
+        let lpb = pb.max(1e-300).ln();
+        value -= pb * lpb;
+        for j in 0..W_DIM {
+            grad[j] -= lpb * slope_w[k][j] / n;
+        }
+    }
+    let ln2 = std::f64::consts::LN_2;
+    (value / ln2, grad.map(|g| g / ln2))
+}
+
+/// The model as a probability of each answer: the hinge (not normalised) is read as the
+/// logistic model of the same β, as eq. 8 reads eq. 14's exponent.
+pub fn probabilistic(model: &AnswerModel) -> AnswerModel {
+    AnswerModel {
+        rule: crate::reward::UpdateRule::Logistic,
+        ..*model
+    }
+}
+
+/// The posterior predictive P(answer) for a query with feature difference ψ: the mean over the
+/// samples of P(answer | w), for A, B and "about equal" (0 when ties are not modelled).
+pub fn predictive(samples: &Samples, model: &AnswerModel, psi: &Weights) -> [f64; 3] {
+    let m = probabilistic(model);
+    let mut p = [0.0; 3];
+    for (i, w) in samples.w.iter().enumerate() {
+        let (beta, delta) = samples.params_of(i, &m);
+        let y = dot(w, psi);
+        for (k, &a) in m.outcomes().iter().enumerate() {
+            p[k] += m.prob_and_slope(a, y, beta, delta).0;
+        }
+    }
+    let n = samples.w.len().max(1) as f64;
+    p.map(|x| x / n)
+}
+
+/// The expected information of a query, in bits (what stopping advice compares with ε).
+pub fn expected_information(samples: &Samples, model: &AnswerModel, psi: &Weights) -> f64 {
+    information_gain(samples, &probabilistic(model), psi).0
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reward::{Param, UpdateRule};
+
+    fn samples(w: &[Weights]) -> Samples {
+        Samples {
+            w: w.to_vec(),
+            params: Vec::new(),
+            acceptance: 1.0,
+        }
+    }
+
+    fn models() -> Vec<AnswerModel> {
+        vec![
+            UpdateRule::Hinge.into(),
+            UpdateRule::Logistic.into(),
+            AnswerModel {
+                rule: UpdateRule::Logistic,
+                beta: Param::Fixed(4.0),
+                delta: Param::Fixed(0.5),
+                lapse: 0.05,
+            },
+        ]
+    }
+
+    fn check_gradient(acq: Acquisition, s: &Samples, m: &AnswerModel, psi: &Weights) {
+        let (_, g) = acq.evaluate(s, m, psi);
+        for i in 0..W_DIM {
+            let h = 1e-6;
+            let mut p = *psi;
+            p[i] += h;
+            let mut q = *psi;
+            q[i] -= h;
+            let fd = (acq.evaluate(s, m, &p).0 - acq.evaluate(s, m, &q).0) / (2.0 * h);
+            assert!(
+                (g[i] - fd).abs() < 1e-6,
+                "{acq:?} {m:?} {i}: {} vs {fd}",
+                g[i]
+            );
+        }
+    }
 
     #[test]
-    fn by_hand_and_gradient() {
-        let samples = [[0.5, 0.0, 0.0, 0.0, 0.0], [-0.2, 0.1, 0.0, 0.0, 0.0]];
+    fn volume_by_hand_and_gradients() {
+        let s = samples(&[[0.5, 0.0, 0.0, 0.0, 0.0], [-0.2, 0.1, 0.0, 0.0, 0.0]]);
         let psi = [1.0, 0.0, 0.0, 0.0, 0.0];
         // y = 0.5, −0.2. A removes (1 − e^{−0.2}) from sample 2; B removes (1 − e^{−0.5}).
-        let (v, _) = volume_removal(&samples, UpdateRule::Hinge, &psi);
+        let (v, _) = volume_removal(&s, &UpdateRule::Hinge.into(), &psi);
         assert!((v - (1.0 - (-0.2f64).exp()) / 2.0).abs() < 1e-15);
         let psi = [0.3, -0.4, 0.2, 0.1, 0.0];
-        for rule in [UpdateRule::Hinge, UpdateRule::Logistic] {
-            let (_, g) = volume_removal(&samples, rule, &psi);
-            for i in 0..W_DIM {
-                let h = 1e-6;
-                let mut p = psi;
-                p[i] += h;
-                let mut m = psi;
-                m[i] -= h;
-                let fd = (volume_removal(&samples, rule, &p).0
-                    - volume_removal(&samples, rule, &m).0)
-                    / (2.0 * h);
-                assert!((g[i] - fd).abs() < 1e-7, "{rule:?} {i}: {} vs {fd}", g[i]);
+        for m in models() {
+            check_gradient(Acquisition::Volume, &s, &m, &psi);
+            if m.rule == UpdateRule::Logistic {
+                check_gradient(Acquisition::Information, &s, &m, &psi);
             }
         }
     }
 
     #[test]
+    fn information_by_hand() {
+        // Two samples that a strict, noiseless-looking model tells apart for sure: 1 bit.
+        let m = AnswerModel {
+            rule: UpdateRule::Logistic,
+            beta: Param::Fixed(1e4),
+            delta: Param::Fixed(0.0),
+            lapse: 0.0,
+        };
+        let s = samples(&[[0.5, 0.0, 0.0, 0.0, 0.0], [-0.5, 0.0, 0.0, 0.0, 0.0]]);
+        let (v, _) = information_gain(&s, &m, &[1.0, 0.0, 0.0, 0.0, 0.0]);
+        assert!((v - 1.0).abs() < 1e-9, "{v}");
+        // A query orthogonal to both teaches nothing.
+        let (v, _) = information_gain(&s, &m, &[0.0, 1.0, 0.0, 0.0, 0.0]);
+        assert!(v.abs() < 1e-12, "{v}");
+        // β = 1, one sample at y = 0.5 and one at −0.5: p = σ(±0.5), p̄ = 1/2, so
+        // I = 1 − H₂(σ(0.5)) bits.
+        let m1 = AnswerModel {
+            beta: Param::Fixed(1.0),
+            ..m
+        };
+        let (v, _) = information_gain(&s, &m1, &[1.0, 0.0, 0.0, 0.0, 0.0]);
+        let p = 1.0 / (1.0 + (-0.5f64).exp());
+        let h = -(p * p.log2() + (1.0 - p) * (1.0 - p).log2());
+        assert!((v - (1.0 - h)).abs() < 1e-12, "{v} vs {}", 1.0 - h);
+    }
+
+    #[test]
     fn identical_trajectories_remove_nothing() {
-        let samples = [[0.5, 0.2, 0.0, 0.0, 0.0]];
-        assert_eq!(
-            volume_removal(&samples, UpdateRule::Hinge, &[0.0; 5]).0,
-            0.0
-        );
+        let s = samples(&[[0.5, 0.2, 0.0, 0.0, 0.0]]);
+        let hinge: AnswerModel = UpdateRule::Hinge.into();
+        assert_eq!(volume_removal(&s, &hinge, &[0.0; 5]).0, 0.0);
+        let m: AnswerModel = UpdateRule::Logistic.into();
+        assert!(information_gain(&s, &m, &[0.0; 5]).0.abs() < 1e-12);
     }
 }

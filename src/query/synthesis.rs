@@ -1,13 +1,13 @@
 //! Active query synthesis (Sec. IV, eq. 11): maximise the volume removed over all 38 query
 //! variables (x⁰, u_R, u_H^A, u_H^B) by bounded L-BFGS with exact gradients.
 
-use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars, volume_removal};
+use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars};
 use crate::optim::maximize_in_box;
 use crate::plan::plan;
-use crate::reward::{Samples, UpdateRule, Weights};
+use crate::reward::Weights;
 use crate::rng::Stream;
 use crate::world::query_vars::{CONTROLS_A, CONTROLS_B};
-use crate::world::{Bounds, CONTROL_DIM, HORIZON, QUERY_DIM, QueryVars, Scenario, World, value};
+use crate::world::{CONTROL_DIM, HORIZON, QUERY_DIM, QueryVars, Scenario, World, value};
 use nalgebra::{Const, U1};
 use num_dual::DualSVec64;
 
@@ -26,15 +26,11 @@ pub fn psi_and_jacobian(world: &World, q: &[f64]) -> (Weights, [[f64; QUERY_DIM]
     (psi.map(value), jac)
 }
 
-/// The synthesis objective (eq. 11) at q and its gradient in q: (∂obj/∂ψ)·(∂ψ/∂q).
-pub fn objective_and_gradient(
-    world: &World,
-    samples: &[Weights],
-    rule: UpdateRule,
-    q: &[f64],
-) -> (f64, Vec<f64>) {
-    let (psi, jac) = psi_and_jacobian(world, q);
-    let (v, g) = volume_removal(samples, rule, &psi);
+/// The synthesis objective (eq. 11, or information gain) at q and its gradient in q:
+/// (∂obj/∂ψ)·(∂ψ/∂q).
+pub fn objective_and_gradient(ctx: &Context<'_>, q: &[f64]) -> (f64, Vec<f64>) {
+    let (psi, jac) = psi_and_jacobian(ctx.world, q);
+    let (v, g) = ctx.score(&psi);
     let grad = (0..QUERY_DIM)
         .map(|i| (0..5).map(|k| g[k] * jac[k][i]).sum())
         .collect();
@@ -90,14 +86,11 @@ impl ActiveSynthesis {
     /// Synthesise from one start; returns the optimised variables and objective.
     pub fn synthesize_from(
         &self,
-        world: &World,
-        bounds: &Bounds,
-        samples: &Samples,
-        rule: UpdateRule,
+        ctx: &Context<'_>,
         start: &QueryVars<f64>,
     ) -> (QueryVars<f64>, f64) {
-        let (lo, hi) = QueryVars::bounds(bounds);
-        let f = |q: &[f64]| objective_and_gradient(world, &samples.w, rule, q);
+        let (lo, hi) = QueryVars::bounds(ctx.bounds);
+        let f = |q: &[f64]| objective_and_gradient(ctx, q);
         let best = maximize_in_box(&f, &start.values, &lo, &hi, &self.cfg.optimizer);
         let mut values = [0.0; QUERY_DIM];
         values.copy_from_slice(&best.x);
@@ -105,19 +98,48 @@ impl ActiveSynthesis {
     }
 }
 
+/// A query whose clipped ψ is shorter than this shows two (nearly) identical trajectories: it
+/// teaches nothing, and ψ = 0 is a stationary point of information gain that L-BFGS cannot
+/// leave. It happens once the posterior is narrow, when the two planned starts coincide.
+pub const DEGENERATE_PSI: f64 = 1e-3;
+
+/// Extra starts, from uniformly random query variables, when the synthesised query is degenerate.
+pub const RESCUE_STARTS: usize = 4;
+
 impl QueryGenerator for ActiveSynthesis {
     fn name(&self) -> &'static str {
         "active"
     }
 
+    /// The original's start (and `restarts` more like it); if the best query is degenerate,
+    /// up to [`RESCUE_STARTS`] starts from random variables (departure: the original code can
+    /// return such a query).
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
         let mut best: Option<(QueryVars<f64>, f64)> = None;
+        let consider = |vars: QueryVars<f64>, v: f64, best: &mut Option<(QueryVars<f64>, f64)>| {
+            if best.as_ref().is_none_or(|(_, b)| v > *b) {
+                *best = Some((vars, v));
+            }
+        };
         for _ in 0..=self.cfg.restarts {
             let start = initial_query(ctx, &self.cfg, rng);
-            let (vars, v) =
-                self.synthesize_from(ctx.world, ctx.bounds, ctx.samples, ctx.rule, &start);
-            if best.as_ref().is_none_or(|(_, b)| v > *b) {
-                best = Some((vars, v));
+            let (vars, v) = self.synthesize_from(ctx, &start);
+            consider(vars, v, &mut best);
+        }
+        let degenerate = |b: &Option<(QueryVars<f64>, f64)>| {
+            b.as_ref()
+                .is_none_or(|(vars, _)| crate::reward::norm(&vars.psi(ctx.world)) < DEGENERATE_PSI)
+        };
+        let mut rescues = 0;
+        while degenerate(&best) && rescues < RESCUE_STARTS {
+            rescues += 1;
+            let start = random_vars(ctx.bounds, rng);
+            let (vars, v) = self.synthesize_from(ctx, &start);
+            let fresh = crate::reward::norm(&vars.psi(ctx.world)) >= DEGENERATE_PSI;
+            if fresh || best.is_none() {
+                // A query that shows a difference beats any degenerate one.
+                best = None;
+                consider(vars, v, &mut best);
             }
         }
         let (vars, v) = best.unwrap_or_else(|| (random_vars(ctx.bounds, rng), 0.0));
@@ -128,7 +150,9 @@ impl QueryGenerator for ActiveSynthesis {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reward::{Samples, UpdateRule};
     use crate::rng::Purpose;
+    use crate::world::Bounds;
 
     #[test]
     fn jacobian_matches_finite_differences() {
@@ -164,19 +188,30 @@ mod tests {
         let world = World::default();
         let bounds = Bounds::default();
         let mut rng = Stream::new(12, Purpose::Run, 0);
-        let samples: Vec<Weights> = (0..300)
-            .map(|_| std::array::from_fn(|_| 0.4 * rng.normal()))
-            .collect();
+        let samples = Samples {
+            w: (0..300)
+                .map(|_| std::array::from_fn(|_| 0.4 * rng.normal()))
+                .collect(),
+            params: Vec::new(),
+            acceptance: 1.0,
+        };
+        let ctx = Context {
+            world: &world,
+            bounds: &bounds,
+            samples: &samples,
+            model: UpdateRule::Logistic.into(),
+            acquisition: crate::query::Acquisition::Information,
+            answers: 1,
+        };
         let q = random_vars(&bounds, &mut rng);
-        let (_, g) = objective_and_gradient(&world, &samples, UpdateRule::Logistic, &q.values);
+        let (_, g) = objective_and_gradient(&ctx, &q.values);
         for i in 0..QUERY_DIM {
             let h = 1e-6;
             let mut p = q.values;
             p[i] += h;
             let mut m = q.values;
             m[i] -= h;
-            let fd = (objective_and_gradient(&world, &samples, UpdateRule::Logistic, &p).0
-                - objective_and_gradient(&world, &samples, UpdateRule::Logistic, &m).0)
+            let fd = (objective_and_gradient(&ctx, &p).0 - objective_and_gradient(&ctx, &m).0)
                 / (2.0 * h);
             assert!(
                 (g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),

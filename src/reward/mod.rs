@@ -1,12 +1,14 @@
 //! The posterior over reward weights w (Sec. III): prior, answers, update rules, sampler, metric.
 
 pub mod alignment;
+pub mod answer_model;
 pub mod likelihood;
 pub mod posterior;
 pub mod sampler;
 pub mod samples;
 
 pub use alignment::alignment;
+pub use answer_model::{AnswerModel, Param};
 pub use likelihood::UpdateRule;
 pub use posterior::{Answer, Comparison, Posterior};
 pub use sampler::{AdaptiveMetropolis, SamplerConfig};

@@ -1,6 +1,6 @@
 //! The unnormalised posterior p(w) ∝ Uniform(unit ball) · Π_t f_{φ_t}(w) (eqs. 6, 8, 14).
 
-use super::{UpdateRule, Weights, dot};
+use super::{AnswerModel, UpdateRule, Weights, dot};
 use serde::{Deserialize, Serialize};
 
 /// The person's answer to "A or B?".
@@ -8,21 +8,40 @@ use serde::{Deserialize, Serialize};
 pub enum Answer {
     A,
     B,
+    /// "About equal": a weak preference (Bıyık et al. 2019).
+    #[serde(rename = "equal")]
+    Equal,
+    /// No answer: the query is logged, the posterior does not change.
+    #[serde(rename = "skip")]
+    Skip,
 }
 
 impl Answer {
-    /// I_t: +1 if A is preferred, −1 if B.
+    /// I_t: +1 if A is preferred, −1 if B, 0 otherwise.
     pub fn sign(self) -> f64 {
         match self {
             Answer::A => 1.0,
             Answer::B => -1.0,
+            Answer::Equal | Answer::Skip => 0.0,
         }
     }
 
+    /// As printed and journalled: `A`, `B`, `equal`, `skip`.
     pub fn letter(self) -> &'static str {
         match self {
             Answer::A => "A",
             Answer::B => "B",
+            Answer::Equal => "equal",
+            Answer::Skip => "skip",
+        }
+    }
+
+    /// The other strict answer (A ↔ B); ties and skips stay.
+    pub fn flipped(self) -> Self {
+        match self {
+            Answer::A => Answer::B,
+            Answer::B => Answer::A,
+            other => other,
         }
     }
 }
@@ -34,35 +53,41 @@ pub struct Comparison {
     pub answer: Answer,
 }
 
-/// The posterior over w: a uniform prior on the open unit ball times one update per answer.
+/// The posterior over w: a uniform prior on the open unit ball times one update per answer
+/// (and, when the model learns them, priors on log β and log δ).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Posterior {
-    pub rule: UpdateRule,
+    pub model: AnswerModel,
     comparisons: Vec<Comparison>,
-    /// I_t·φ_t, kept contiguous for the sampler's inner loop.
-    signed: Vec<Weights>,
+}
+
+impl From<UpdateRule> for AnswerModel {
+    /// The update rule alone: β = 1, strict answers, no lapse.
+    fn from(rule: UpdateRule) -> Self {
+        AnswerModel {
+            rule,
+            ..AnswerModel::PAPER
+        }
+    }
 }
 
 impl Posterior {
     /// The prior: uniform on the unit ball.
-    pub fn prior(rule: UpdateRule) -> Self {
+    pub fn prior(model: impl Into<AnswerModel>) -> Self {
         Posterior {
-            rule,
+            model: model.into(),
             comparisons: Vec::new(),
-            signed: Vec::new(),
         }
     }
 
-    /// p(w) ← p(w) · f_φ(w) (Alg. 1, line 10).
+    /// p(w) ← p(w) · f_φ(w) (Alg. 1, line 10). A skip is kept (it counts as a query) but does
+    /// not change the density.
     pub fn add(&mut self, c: Comparison) {
-        let s = c.answer.sign();
-        self.signed.push(c.psi.map(|p| s * p));
         self.comparisons.push(c);
     }
 
     /// Remove the last answer (undo).
     pub fn pop(&mut self) -> Option<Comparison> {
-        self.signed.pop();
         self.comparisons.pop()
     }
 
@@ -78,14 +103,24 @@ impl Posterior {
         self.comparisons.is_empty()
     }
 
-    /// log p(w) up to a constant; −∞ outside the open unit ball.
+    /// log p(w) up to a constant at the model's fixed (or prior-median) β and δ; −∞ outside the
+    /// open unit ball.
     #[inline]
     pub fn log_density(&self, w: &Weights) -> f64 {
+        self.log_density_with(w, self.model.beta.center(), self.model.delta.center())
+    }
+
+    /// log p(w | β, δ) up to a constant (the priors of β and δ not included).
+    #[inline]
+    pub fn log_density_with(&self, w: &Weights, beta: f64, delta: f64) -> f64 {
         if dot(w, w) >= 1.0 {
             return f64::NEG_INFINITY;
         }
-        let rule = self.rule;
-        self.signed.iter().map(|a| rule.log_f(dot(a, w))).sum()
+        let m = self.model;
+        self.comparisons
+            .iter()
+            .map(|c| m.log_prob(c.answer, dot(&c.psi, w), beta, delta))
+            .sum()
     }
 }
 

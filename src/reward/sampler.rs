@@ -9,14 +9,12 @@
 //!   ε = 1e-5 (Gelman, Roberts & Gilks, 1996, scaling). Departure: PyMC's recursion also carries a
 //!   −C0/(n−1) term of its start-up covariance; drivepref uses the plain empirical covariance;
 //! - the unit-ball constraint by rejection (log-density −∞ outside);
+//! - extension: log β and log δ join the state when the answer model learns them;
 //! - keep every `thin`-th state after `burn_in` until `samples` are kept.
 
 use super::{Posterior, Samples, W_DIM, Weights};
 use crate::rng::Stream;
 use nalgebra::{Cholesky, SMatrix, SVector};
-
-type Mat = SMatrix<f64, W_DIM, W_DIM>;
-type Vect = SVector<f64, W_DIM>;
 
 /// Sampler settings (checked by the config layer: all counts ≥ 1).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,20 +51,20 @@ pub struct AdaptiveMetropolis {
 }
 
 /// Running sums for the empirical covariance of the recorded states.
-struct Moments {
+struct Moments<const D: usize> {
     n: f64,
-    sum: Vect,
-    outer: Mat,
+    sum: SVector<f64, D>,
+    outer: SMatrix<f64, D, D>,
 }
 
-impl Moments {
-    fn push(&mut self, w: &Vect) {
+impl<const D: usize> Moments<D> {
+    fn push(&mut self, x: &SVector<f64, D>) {
         self.n += 1.0;
-        self.sum += w;
-        self.outer += w * w.transpose();
+        self.sum += x;
+        self.outer += x * x.transpose();
     }
 
-    fn covariance(&self) -> Option<Mat> {
+    fn covariance(&self) -> Option<SMatrix<f64, D, D>> {
         if self.n < 2.0 {
             return None;
         }
@@ -75,7 +73,6 @@ impl Moments {
     }
 }
 
-const SCALE: f64 = 2.4 * 2.4 / W_DIM as f64;
 const JITTER: f64 = 1e-5;
 
 impl AdaptiveMetropolis {
@@ -83,67 +80,143 @@ impl AdaptiveMetropolis {
         AdaptiveMetropolis { config }
     }
 
-    /// Draw `config.samples` samples of `posterior` from a fresh chain.
+    /// Draw `config.samples` samples of `posterior` from a fresh chain. The state is w, plus
+    /// log β and log δ when the answer model learns them (their samples go to `Samples::params`).
     pub fn sample(&self, posterior: &Posterior, rng: &mut Stream) -> Samples {
+        let model = posterior.model;
+        let beta = model.beta;
+        let delta = model.delta;
+        let w_of = |x: &[f64]| -> Weights { [x[0], x[1], x[2], x[3], x[4]] };
+        match (beta.is_learned(), delta.is_learned()) {
+            (false, false) => {
+                let (states, acceptance) = self.chain::<W_DIM>(
+                    |x| posterior.log_density(&w_of(x.as_slice())),
+                    SVector::zeros(),
+                    rng,
+                );
+                Samples {
+                    w: states.iter().map(|x| w_of(x.as_slice())).collect(),
+                    params: Vec::new(),
+                    acceptance,
+                }
+            }
+            (true, false) => {
+                let mut start = SVector::<f64, 6>::zeros();
+                start[5] = beta.center().ln();
+                let d = delta.center();
+                let (states, acceptance) = self.chain::<6>(
+                    |x| {
+                        let b = x[5].exp();
+                        posterior.log_density_with(&w_of(x.as_slice()), b, d) + beta.log_prior(x[5])
+                    },
+                    start,
+                    rng,
+                );
+                Samples {
+                    w: states.iter().map(|x| w_of(x.as_slice())).collect(),
+                    params: states.iter().map(|x| (x[5].exp(), d)).collect(),
+                    acceptance,
+                }
+            }
+            (false, true) => {
+                let mut start = SVector::<f64, 6>::zeros();
+                start[5] = delta.center().ln();
+                let b = beta.center();
+                let (states, acceptance) = self.chain::<6>(
+                    |x| {
+                        let d = x[5].exp();
+                        posterior.log_density_with(&w_of(x.as_slice()), b, d)
+                            + delta.log_prior(x[5])
+                    },
+                    start,
+                    rng,
+                );
+                Samples {
+                    w: states.iter().map(|x| w_of(x.as_slice())).collect(),
+                    params: states.iter().map(|x| (b, x[5].exp())).collect(),
+                    acceptance,
+                }
+            }
+            (true, true) => {
+                let mut start = SVector::<f64, 7>::zeros();
+                start[5] = beta.center().ln();
+                start[6] = delta.center().ln();
+                let (states, acceptance) = self.chain::<7>(
+                    |x| {
+                        posterior.log_density_with(&w_of(x.as_slice()), x[5].exp(), x[6].exp())
+                            + beta.log_prior(x[5])
+                            + delta.log_prior(x[6])
+                    },
+                    start,
+                    rng,
+                );
+                Samples {
+                    w: states.iter().map(|x| w_of(x.as_slice())).collect(),
+                    params: states.iter().map(|x| (x[5].exp(), x[6].exp())).collect(),
+                    acceptance,
+                }
+            }
+        }
+    }
+
+    /// One adaptive Metropolis chain over a D-dimensional state: the kept states and the
+    /// acceptance rate. `log_density` is −∞ where the state is impossible (outside the ball).
+    fn chain<const D: usize>(
+        &self,
+        log_density: impl Fn(&SVector<f64, D>) -> f64,
+        start: SVector<f64, D>,
+        rng: &mut Stream,
+    ) -> (Vec<SVector<f64, D>>, f64) {
         let c = &self.config;
         let thin = c.thin.max(1);
         let interval = c.adapt_interval.max(1);
         let keep = c.samples.max(1);
         let total = c.burn_in + (keep - 1) * thin;
+        let scale = 2.4 * 2.4 / D as f64;
 
-        let mut chol: Mat = Mat::identity() * c.initial_sd;
-        let mut w = Vect::zeros();
-        let mut logp = posterior.log_density(&to_weights(&w));
+        let mut chol = SMatrix::<f64, D, D>::identity() * c.initial_sd;
+        let mut x = start;
+        let mut logp = log_density(&x);
         let mut moments = Moments {
             n: 0.0,
-            sum: Vect::zeros(),
-            outer: Mat::zeros(),
+            sum: SVector::zeros(),
+            outer: SMatrix::zeros(),
         };
         let mut kept = Vec::with_capacity(keep);
         let mut accepted = 0usize;
 
         for i in 1..=total {
-            let z = Vect::from_fn(|_, _| rng.normal());
-            let proposal = w + chol * z;
-            let cand = to_weights(&proposal);
+            let z = SVector::<f64, D>::from_fn(|_, _| rng.normal());
+            let proposal = x + chol * z;
             let mut accept = false;
-            if proposal.norm_squared() < 1.0 {
-                let logq = posterior.log_density(&cand);
+            let logq = log_density(&proposal);
+            if logq > f64::NEG_INFINITY {
                 let u = rng.uniform();
                 if u > 0.0 && u.ln() < logq - logp {
                     accept = true;
-                }
-                if accept {
-                    w = proposal;
+                    x = proposal;
                     logp = logq;
                     accepted += 1;
                 }
             }
             if accept || i > c.burn_in {
-                moments.push(&w);
+                moments.push(&x);
             }
             if i > c.burn_in
                 && i % interval == 0
                 && let Some(cov) = moments.covariance()
             {
-                let adapted = cov * SCALE + Mat::identity() * JITTER;
+                let adapted = cov * scale + SMatrix::<f64, D, D>::identity() * JITTER;
                 if let Some(l) = Cholesky::new(adapted) {
                     chol = l.l();
                 }
             }
             if i >= c.burn_in && (i - c.burn_in).is_multiple_of(thin) {
-                kept.push(to_weights(&w));
+                kept.push(x);
             }
         }
-        Samples {
-            w: kept,
-            acceptance: accepted as f64 / total.max(1) as f64,
-        }
+        (kept, accepted as f64 / total.max(1) as f64)
     }
-}
-
-fn to_weights(v: &Vect) -> Weights {
-    [v[0], v[1], v[2], v[3], v[4]]
 }
 
 #[cfg(test)]

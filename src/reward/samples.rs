@@ -1,16 +1,40 @@
 //! A set of posterior samples w_1..w_M (eq. 12) and summaries of it.
 
-use super::{W_DIM, Weights};
+use super::{AnswerModel, W_DIM, Weights};
 
 /// Posterior samples, with the sampler's acceptance rate.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Samples {
     pub w: Vec<Weights>,
+    /// (β, δ) of each sample when the answer model learns them; empty when both are fixed.
+    pub params: Vec<(f64, f64)>,
     /// Fraction of Metropolis proposals accepted.
     pub acceptance: f64,
 }
 
 impl Samples {
+    /// (β, δ) of sample i: sampled, or the model's fixed values.
+    #[inline]
+    pub fn params_of(&self, i: usize, model: &AnswerModel) -> (f64, f64) {
+        self.params
+            .get(i)
+            .copied()
+            .unwrap_or((model.beta.center(), model.delta.center()))
+    }
+
+    /// Posterior means of β and δ.
+    pub fn mean_params(&self, model: &AnswerModel) -> (f64, f64) {
+        if self.params.is_empty() {
+            return (model.beta.center(), model.delta.center());
+        }
+        let n = self.params.len() as f64;
+        let (b, d) = self
+            .params
+            .iter()
+            .fold((0.0, 0.0), |(b, d), p| (b + p.0, d + p.1));
+        (b / n, d / n)
+    }
+
     /// E[w].
     pub fn mean(&self) -> Weights {
         let n = self.w.len().max(1) as f64;

@@ -80,6 +80,9 @@ pub enum Event {
         posterior_mean: Weights,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         m: Option<f64>,
+        /// The posterior predictive probability of this answer before it was added.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        probability: Option<f64>,
     },
     /// The last answer was taken back.
     Undo { index: usize },

@@ -60,6 +60,8 @@ pub struct App {
     pub summary: Option<LikertSummary>,
     /// A one-line message (errors, "nothing to undo").
     pub status: String,
+    /// Suggest stopping once the next answer is expected to teach fewer bits than this.
+    pub stop_below_bits: f64,
     pub quit: bool,
 }
 
@@ -71,6 +73,9 @@ pub enum Message {
     /// Time passed (drives playback).
     Tick,
 }
+
+/// An answer the posterior gave less than this probability is flagged, with an offer to undo.
+pub const SURPRISE_BELOW: f64 = 0.1;
 
 /// The number of playback steps (one per control).
 pub const STEPS: usize = crate::world::HORIZON;
@@ -94,8 +99,31 @@ impl App {
             ratings: Vec::new(),
             summary: None,
             status: String::new(),
+            stop_below_bits: 0.05,
             quit: false,
         }
+    }
+
+    /// The stopping threshold ε, in bits (config `tui.stop_below_bits`).
+    pub fn with_stop_below(mut self, bits: f64) -> Self {
+        self.stop_below_bits = bits;
+        self
+    }
+
+    /// Whether the side panel suggests stopping: the best next query is expected to teach
+    /// less than ε.
+    pub fn suggests_stopping(&self) -> bool {
+        self.query
+            .as_ref()
+            .is_some_and(|q| q.index > 1 && q.information_bits < self.stop_below_bits)
+    }
+
+    /// The previous answer, if the posterior found it very unlikely (p < 0.1): a possible slip.
+    pub fn surprising_answer(&self) -> Option<(Answer, f64)> {
+        self.query
+            .as_ref()
+            .and_then(|q| q.previous)
+            .filter(|(_, p)| *p < SURPRISE_BELOW)
     }
 
     /// Apply a message; returns the requests for the engine.
@@ -231,6 +259,17 @@ impl App {
         let answer = match code {
             KeyCode::Char('a') | KeyCode::Char('A') => Some(Answer::A),
             KeyCode::Char('b') | KeyCode::Char('B') => Some(Answer::B),
+            KeyCode::Char('=') => Some(Answer::Equal),
+            KeyCode::Char('s') => Some(Answer::Skip),
+            KeyCode::Char('f') => {
+                if self.query.as_ref().is_some_and(|q| q.index > 1) {
+                    self.thinking = true;
+                    self.status.clear();
+                    return vec![Request::StopAsking];
+                }
+                self.status = "answer at least one query first".into();
+                return Vec::new();
+            }
             KeyCode::Char('u') => {
                 if self.query.as_ref().is_some_and(|q| q.index > 1) {
                     self.thinking = true;
@@ -328,9 +367,10 @@ impl App {
             Screen::Elicit => vec![
                 ("a", "A better"),
                 ("b", "B better"),
+                ("=", "equal"),
+                ("s", "skip"),
                 ("u", "undo"),
                 ("space", "play"),
-                ("<-/->", "step"),
                 ("?", "help"),
                 ("q", "quit"),
             ],

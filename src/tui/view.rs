@@ -245,7 +245,28 @@ fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
             bold(app),
         ));
     } else if let Some(q) = &app.query {
-        lines.push(Line::raw(format!("query ready ({:.0} ms)", q.synth_ms)));
+        lines.push(Line::raw(format!(
+            "query ready ({:.0} ms), worth {:.2} bits",
+            q.synth_ms, q.information_bits
+        )));
+        if app.suggests_stopping() {
+            lines.push(Line::styled(
+                format!(
+                    "You can stop: the next answer would teach under {} bits. Press f to finish.",
+                    app.stop_below_bits
+                ),
+                bold(app),
+            ));
+        }
+        if let Some((answer, p)) = app.surprising_answer() {
+            lines.push(Line::styled(
+                format!(
+                    "Your last answer ({}) contradicts the others (p = {p:.2}). A slip? Press u to undo it.",
+                    answer.letter()
+                ),
+                bold(app),
+            ));
+        }
     }
     if !app.status.is_empty() {
         lines.push(Line::raw(app.status.clone()));
@@ -358,10 +379,13 @@ fn centered(area: Rect, w: u16, h: u16) -> Rect {
 }
 
 /// Every key, for the help overlay.
-pub const HELP: [(&str, &str); 10] = [
+pub const HELP: [(&str, &str); 13] = [
     ("a", "A is better (elicitation)"),
     ("b", "B is better (elicitation)"),
+    ("=", "A and B are about equal"),
+    ("s", "skip this query (it teaches nothing)"),
     ("u", "undo the last answer (it is asked again)"),
+    ("f", "finish asking now (go to the ratings)"),
     ("1-7", "rate a trajectory (Likert phase)"),
     ("space", "play / pause the 5 steps"),
     ("<- ->", "step back / forward in time"),

@@ -25,6 +25,11 @@ pub struct QueryView {
     pub sd: Weights,
     /// Sampling + synthesis time of this query, ms.
     pub synth_ms: f64,
+    /// The expected information of an answer to this query, bits (the stopping advice).
+    pub information_bits: f64,
+    /// The previous answer and how likely the posterior found it before it was added (None
+    /// after an undo, or for the first query).
+    pub previous: Option<(Answer, f64)>,
 }
 
 /// What the screen asks of the engine.
@@ -37,6 +42,8 @@ pub enum Request {
         response_ms: f64,
     },
     Undo,
+    /// Stop asking: go to the Likert phase with the answers given.
+    StopAsking,
     /// Record a Likert rating of item `index`.
     Rate {
         index: usize,
@@ -96,7 +103,7 @@ impl EngineTask {
     }
 
     /// The next query, or the Likert items once every answer is in.
-    fn next(&mut self) -> Result<Reply, Reply> {
+    fn next(&mut self, previous: Option<(Answer, f64)>) -> Result<Reply, Reply> {
         if self.engine.answers() >= self.total {
             self.record(&Event::Phase {
                 phase: "likert".into(),
@@ -126,6 +133,7 @@ impl EngineTask {
                 generate_ms: timing.generate_ms,
             }))?;
         }
+        let information_bits = self.engine.expected_information(&query);
         let world = &self.engine.config().world;
         let scenario = query.scenario();
         Ok(Reply::Query(Box::new(QueryView {
@@ -137,18 +145,24 @@ impl EngineTask {
             mean,
             sd,
             synth_ms: timing.total_ms(),
+            information_bits,
+            previous,
         })))
     }
 
     /// Handle one request.
     pub fn handle(&mut self, request: Request) -> Reply {
         let result = match request {
-            Request::Start => self.next(),
+            Request::Start => self.next(None),
             Request::Answer {
                 answer,
                 response_ms,
             } => {
                 let index = self.engine.answers() + 1;
+                let probability = self
+                    .engine
+                    .pending()
+                    .map(|q| self.engine.answer_probability(q, answer));
                 self.engine.answer(answer);
                 let mean = self.engine.samples().mean();
                 self.record(&Event::Answer {
@@ -157,8 +171,9 @@ impl EngineTask {
                     response_ms,
                     posterior_mean: mean,
                     m: None,
+                    probability,
                 })
-                .and_then(|_| self.next())
+                .and_then(|_| self.next(probability.map(|p| (answer, p))))
             }
             Request::Undo => {
                 let index = self.engine.answers();
@@ -166,7 +181,11 @@ impl EngineTask {
                     return Reply::NothingToUndo;
                 }
                 self.record(&Event::Undo { index })
-                    .and_then(|_| self.next())
+                    .and_then(|_| self.next(None))
+            }
+            Request::StopAsking => {
+                self.total = self.engine.answers().max(1);
+                self.next(None)
             }
             Request::Rate {
                 index,
