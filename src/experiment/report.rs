@@ -120,6 +120,18 @@ fn arm_name(plan: &Plan, arm: usize) -> String {
     }
 }
 
+/// The answer after which the summary reports how far m fell (a robustness check: m should
+/// not fall once it has risen).
+pub const FALL_FROM: usize = 50;
+
+/// How far m fell below its value after answer `from` at any later answer (0 if it never did).
+pub fn worst_fall(m: &[f64], from: usize) -> f64 {
+    let Some(start) = from.checked_sub(1).and_then(|i| m.get(i)) else {
+        return 0.0;
+    };
+    m[from - 1..].iter().map(|x| start - x).fold(0.0, f64::max)
+}
+
 /// `summary.md`.
 pub fn summary(
     plan: &Plan,
@@ -158,7 +170,8 @@ pub fn summary(
     let _ = writeln!(
         s,
         "- Posterior: update `{}`, M = {} samples. m is eq. 18 after each answer. \"disagree\" \
-         is the share of answers that differ from the ideal teacher's (sign of w_true·ψ).",
+         is the share of answers that differ from the ideal teacher's (sign of w_true·ψ); \
+         \"worst fall\" is the largest drop of m below its value after that answer, over runs.",
         first.model.rule.name(),
         first.sampler.samples
     );
@@ -177,14 +190,17 @@ pub fn summary(
         "\n## m after {} answers (mean ± sd over runs)\n",
         join_and(&cps.iter().map(|c| c.to_string()).collect::<Vec<_>>())
     );
+    let fall_from = FALL_FROM.min(plan.queries);
     let _ = write!(s, "| setting | teacher | method | runs | disagree |");
     for c in &cps {
         let _ = write!(s, " {c} |");
     }
+    let _ = write!(s, " worst fall after {fall_from} |");
     let _ = write!(s, "\n| --- | --- | --- | --- | --- |");
     for _ in &cps {
         let _ = write!(s, " --- |");
     }
+    let _ = write!(s, " --- |");
     let _ = writeln!(s);
     for c in curves {
         let a = &plan.arms[c.arm];
@@ -207,7 +223,10 @@ pub fn summary(
                 let _ = write!(s, " {m:.3} ± {sd:.3} |");
             }
         }
-        let _ = writeln!(s);
+        let worst = runs_of(outcome, c.arm)
+            .map(|r| worst_fall(&r.m, fall_from))
+            .fold(f64::NAN, f64::max);
+        let _ = writeln!(s, " {worst:.3} |");
     }
 
     let comps = comparisons(plan);
@@ -363,5 +382,8 @@ mod tests {
             "a, b and c"
         );
         assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert!((worst_fall(&[0.1, 0.5, 0.4, 0.45, 0.2, 0.6], 2) - 0.3).abs() < 1e-12);
+        assert_eq!(worst_fall(&[0.1, 0.5, 0.6], 2), 0.0);
+        assert_eq!(worst_fall(&[0.1], 2), 0.0);
     }
 }

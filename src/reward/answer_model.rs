@@ -95,6 +95,11 @@ impl AnswerModel {
     /// hinge or with δ = 0, carry no information (0).
     #[inline]
     pub fn log_prob(&self, answer: Answer, y: f64, beta: f64, delta: f64) -> f64 {
+        if self.lapse > 0.0 {
+            // P ≥ ε/K > 0, so the plain logarithm is stable (and one exp cheaper than
+            // log-sum-exp of the log-probabilities).
+            return self.prob_and_slope(answer, y, beta, delta).0.ln();
+        }
         let by = beta * y;
         let raw = match (self.rule, answer) {
             (_, Answer::Skip) => return 0.0,
@@ -114,15 +119,7 @@ impl AnswerModel {
                 }
             }
         };
-        if self.lapse > 0.0 {
-            // log(ε/K + (1 − ε)·e^raw), stably: log-sum-exp of two terms.
-            let a = (self.lapse / self.k()).ln();
-            let b = (1.0 - self.lapse).ln() + raw;
-            let m = a.max(b);
-            m + ((a - m).exp() + (b - m).exp()).ln()
-        } else {
-            raw
-        }
+        raw
     }
 
     /// P(answer | y) and dP/dy, for the acquisition functions (the hinge's f for the hinge).

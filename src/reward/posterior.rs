@@ -59,6 +59,11 @@ pub struct Comparison {
 pub struct Posterior {
     pub model: AnswerModel,
     comparisons: Vec<Comparison>,
+    /// I_t·φ_t of each strict answer (P(B | φ) = P(A | −φ)), kept contiguous for the
+    /// sampler's inner loop.
+    strict: Vec<Weights>,
+    /// φ_t of each "about equal" answer.
+    ties: Vec<Weights>,
 }
 
 impl From<UpdateRule> for AnswerModel {
@@ -77,18 +82,38 @@ impl Posterior {
         Posterior {
             model: model.into(),
             comparisons: Vec::new(),
+            strict: Vec::new(),
+            ties: Vec::new(),
         }
     }
 
     /// p(w) ← p(w) · f_φ(w) (Alg. 1, line 10). A skip is kept (it counts as a query) but does
     /// not change the density.
     pub fn add(&mut self, c: Comparison) {
+        match c.answer {
+            Answer::A | Answer::B => {
+                let s = c.answer.sign();
+                self.strict.push(c.psi.map(|p| s * p));
+            }
+            Answer::Equal => self.ties.push(c.psi),
+            Answer::Skip => {}
+        }
         self.comparisons.push(c);
     }
 
     /// Remove the last answer (undo).
     pub fn pop(&mut self) -> Option<Comparison> {
-        self.comparisons.pop()
+        let c = self.comparisons.pop()?;
+        match c.answer {
+            Answer::A | Answer::B => {
+                self.strict.pop();
+            }
+            Answer::Equal => {
+                self.ties.pop();
+            }
+            Answer::Skip => {}
+        }
+        Some(c)
     }
 
     pub fn comparisons(&self) -> &[Comparison] {
@@ -117,10 +142,24 @@ impl Posterior {
             return f64::NEG_INFINITY;
         }
         let m = self.model;
-        self.comparisons
+        let strict: f64 = if m.rule == UpdateRule::Hinge && m.lapse == 0.0 {
+            // Eq. 14 as the original computes it: Σ min(0, β·I_t·φ_t·w).
+            self.strict
+                .iter()
+                .map(|a| (beta * dot(a, w)).min(0.0))
+                .sum()
+        } else {
+            self.strict
+                .iter()
+                .map(|a| m.log_prob(Answer::A, dot(a, w), beta, delta))
+                .sum()
+        };
+        let ties: f64 = self
+            .ties
             .iter()
-            .map(|c| m.log_prob(c.answer, dot(&c.psi, w), beta, delta))
-            .sum()
+            .map(|t| m.log_prob(Answer::Equal, dot(t, w), beta, delta))
+            .sum();
+        strict + ties
     }
 }
 
