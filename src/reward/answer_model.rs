@@ -101,9 +101,9 @@ impl AnswerModel {
             return self.prob_and_slope(answer, y, beta, delta).0.ln();
         }
         let by = beta * y;
-        let raw = match (self.rule, answer) {
-            (_, Answer::Skip) => return 0.0,
-            (UpdateRule::Hinge, Answer::Equal) => return 0.0,
+        match (self.rule, answer) {
+            (_, Answer::Skip) => 0.0,
+            (UpdateRule::Hinge, Answer::Equal) => 0.0,
             (UpdateRule::Hinge, Answer::A) => by.min(0.0),
             (UpdateRule::Hinge, Answer::B) => (-by).min(0.0),
             (UpdateRule::Logistic, Answer::A) => log_logistic(by - delta),
@@ -111,15 +111,14 @@ impl AnswerModel {
             // With δ = 0 ties are not modelled: "about equal" carries no information.
             (UpdateRule::Logistic, Answer::Equal) => {
                 if delta <= 0.0 {
-                    return 0.0;
+                    0.0
                 } else {
                     (2.0 * delta).exp_m1().ln()
                         + log_logistic(by - delta)
                         + log_logistic(-by - delta)
                 }
             }
-        };
-        raw
+        }
     }
 
     /// P(answer | y) and dP/dy, for the acquisition functions (the hinge's f for the hinge).
