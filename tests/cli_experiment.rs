@@ -242,3 +242,51 @@ fn bad_flags_are_exit_2() {
         assert!(stderr(&o).contains(needle), "{all:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn presets_and_teachers_form_groups() {
+    let out = temp_dir("experiment-groups").join("r");
+    let o = run(&[
+        "experiment",
+        "--methods",
+        "active",
+        "--presets",
+        "default,paper",
+        "--teacher",
+        "ideal,flip:0.2",
+        "--runs",
+        "1",
+        "--queries",
+        "5",
+        "--quiet",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("m.csv")).expect("m.csv");
+    for group in [
+        ",default,ideal,",
+        ",default,flip:0.2,",
+        ",paper,ideal,",
+        ",paper,flip:0.2,",
+    ] {
+        assert_eq!(
+            csv.lines().filter(|l| l.contains(group)).count(),
+            5,
+            "{group}"
+        );
+    }
+    let summary = std::fs::read_to_string(out.join("summary.md")).expect("summary.md");
+    assert!(
+        summary.contains("| default | flip:0.2 | active | 1 |"),
+        "{summary}"
+    );
+    assert!(summary.contains("worst fall after 5"), "{summary}");
+    let bad = run(&["experiment", "--presets", "fastest", "--quiet"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        stderr(&bad).contains("neither a preset"),
+        "{}",
+        stderr(&bad)
+    );
+}

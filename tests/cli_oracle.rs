@@ -186,3 +186,40 @@ fn negative_w_true_is_a_value_not_a_flag() {
     let o = run(&["oracle", "--queries", "2", "--w-true", "-1,0,0,1,0"]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn answer_model_settings_that_do_not_fit_are_refused_with_line_and_key() {
+    for (from, to, needle, key) in [
+        (
+            "lapse = 0.1",
+            "lapse = 1.0",
+            "lapse = 1.0",
+            "posterior.lapse",
+        ),
+        (
+            "update = \"logistic\"",
+            "update = \"hinge\"",
+            "tie_margin = 1.0",
+            "posterior.tie_margin",
+        ),
+        (
+            "acquisition = \"information\"",
+            "acquisition = \"entropy\"",
+            "acquisition = \"entropy\"",
+            "synthesis.acquisition",
+        ),
+        (
+            "stop_below_bits = 0.05",
+            "stop_below_bits = -1.0",
+            "stop_below_bits",
+            "tui.stop_below_bits",
+        ),
+    ] {
+        let path = config_with(from, to);
+        let line = line_of(&path, needle);
+        let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
+        assert_input_error(&o, &[&format!(":{line}:"), key]);
+    }
+    let o = run(&["oracle", "--preset", "fastest"]);
+    assert_input_error(&o, &["--preset", "default or paper"]);
+}

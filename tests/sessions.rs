@@ -328,3 +328,38 @@ fn a_torn_last_line_is_reported_and_ignored() {
     assert_eq!(answers(&p).len(), 3);
     assert!(events(&p).last().is_some_and(|e| e["type"] == "end"));
 }
+
+#[test]
+fn about_equal_answers_are_journalled_replayed_and_verified() {
+    let dir = temp_dir("ties");
+    let path = dir.join("ties.jsonl");
+    let p = path.to_str().expect("utf-8");
+    let o = run(&[
+        "oracle",
+        "--teacher",
+        "boltzmann:200:0.05",
+        "--queries",
+        "25",
+        "--session",
+        p,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let given = answers(&path);
+    assert!(
+        given.iter().any(|(_, a)| a == "equal"),
+        "the teacher ties below 0.05: {given:?}"
+    );
+    // Every answer carries the probability the posterior gave it.
+    let probabilities: Vec<f64> = events(&path)
+        .iter()
+        .filter(|e| e["type"] == "answer")
+        .filter_map(|e| e["probability"].as_f64())
+        .collect();
+    assert_eq!(probabilities.len(), 25);
+    assert!(probabilities.iter().all(|p| (0.0..=1.0).contains(p)));
+    let v = run(&["replay", p, "--verify"]);
+    assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));
+    let e = run(&["export", p, "--format", "json"]);
+    assert_eq!(e.status.code(), Some(0), "{}", stderr(&e));
+    assert!(stdout(&e).contains("\"answers\": 25"), "{}", stdout(&e));
+}

@@ -271,4 +271,45 @@ mod tests {
         assert_eq!(run(&p, 5, 100), run(&p, 5, 100));
         assert_ne!(run(&p, 5, 100), run(&p, 6, 100));
     }
+
+    /// Answers drawn with rationality `beta_true` from w = (0.9, 0, 0, 0, 0) to random ψ.
+    fn boltzmann_answers(model: crate::reward::AnswerModel, beta_true: f64) -> Posterior {
+        let mut rng = Stream::new(9, Purpose::Teacher, 0);
+        let mut p = Posterior::prior(model);
+        for _ in 0..300 {
+            let psi: crate::reward::Weights = std::array::from_fn(|_| 0.4 * rng.normal());
+            let y = 0.9 * psi[0];
+            let answer = if rng.bernoulli(crate::reward::likelihood::logistic(beta_true * y)) {
+                Answer::A
+            } else {
+                Answer::B
+            };
+            p.add(Comparison { psi, answer });
+        }
+        p
+    }
+
+    #[test]
+    fn learned_rationality_follows_the_answers() {
+        use crate::reward::{AnswerModel, Param};
+        let model = AnswerModel {
+            rule: UpdateRule::Logistic,
+            beta: Param::Learned {
+                median: 10.0,
+                log_sd: 1.0,
+            },
+            delta: Param::Fixed(0.0),
+            lapse: 0.0,
+        };
+        // Noisy answers (β = 2) pull β far below the prior median; sharp ones (β = 60) above it.
+        let noisy = run(&boltzmann_answers(model, 2.0), 3, 2000);
+        let sharp = run(&boltzmann_answers(model, 60.0), 3, 2000);
+        let (b_noisy, _) = noisy.mean_params(&model);
+        let (b_sharp, _) = sharp.mean_params(&model);
+        assert_eq!(noisy.params.len(), noisy.len());
+        assert!(b_noisy < 5.0, "{b_noisy}");
+        assert!(b_sharp > 20.0, "{b_sharp}");
+        // Either way the direction is found.
+        assert!(noisy.mean()[0] > 0.3 && sharp.mean()[0] > 0.5);
+    }
 }
