@@ -1,5 +1,7 @@
-//! Engine benchmarks: one query (posterior sampling + active synthesis) after 0 and after 200
-//! answers, the sampler alone, synthesis alone, and the planner. Run with `cargo bench`.
+//! Engine benchmarks, for the defaults and for `--preset paper`: one query (posterior sampling +
+//! active synthesis) after 0 and after 200 answers, the sampler alone (steps per second at 0, 50
+//! and 200 answers), synthesis alone, the planner, and the TUI's answer-to-next-query path. Run
+//! with `cargo bench`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use drivepref::config::PAPER_W_TRUE;
@@ -13,9 +15,17 @@ use drivepref::teacher::Teacher;
 use drivepref::world::Scenario;
 use std::hint::black_box;
 
+/// The settings benchmarked: drivepref's defaults and the paper's.
+fn presets() -> [(&'static str, EngineConfig); 2] {
+    [
+        ("default", EngineConfig::default()),
+        ("paper", EngineConfig::paper()),
+    ]
+}
+
 /// A posterior holding `n` answers of the ideal teacher to active queries.
-fn posterior_after(n: usize) -> Posterior {
-    let mut e = Elicitation::new(EngineConfig::default());
+fn posterior_after(cfg: &EngineConfig, n: usize) -> Posterior {
+    let mut e = Elicitation::new(cfg.clone());
     let _ = oracle::run(
         &mut e,
         &Teacher::Ideal,
@@ -29,16 +39,23 @@ fn posterior_after(n: usize) -> Posterior {
 }
 
 fn benches(c: &mut Criterion) {
-    let cfg = EngineConfig::default();
+    for (name, cfg) in presets() {
+        engine_benches(c, name, &cfg);
+    }
+    planner(c, &EngineConfig::default());
+}
+
+fn engine_benches(c: &mut Criterion, name: &str, cfg: &EngineConfig) {
     let sampler = AdaptiveMetropolis::new(cfg.sampler);
+    let steps = cfg.sampler.burn_in + cfg.sampler.samples.saturating_sub(1) * cfg.sampler.thin;
+    let m = cfg.sampler.samples;
     for answers in [0usize, 50, 200] {
-        let posterior = posterior_after(answers);
+        let posterior = posterior_after(cfg, answers);
         let mut k = 0u64;
         // Throughput in Metropolis steps, so criterion also prints steps per second.
-        let steps = cfg.sampler.burn_in + cfg.sampler.samples * cfg.sampler.thin;
-        let mut group = c.benchmark_group("sampler");
+        let mut group = c.benchmark_group(format!("{name}/sampler"));
         group.throughput(criterion::Throughput::Elements(steps as u64));
-        group.bench_function(format!("{answers}-answers (21k steps, M=2000)"), |b| {
+        group.bench_function(format!("{answers}-answers ({steps} steps, M={m})"), |b| {
             b.iter(|| {
                 k += 1;
                 black_box(sampler.sample(&posterior, &mut Stream::new(1, Purpose::Sampler, k)))
@@ -59,7 +76,7 @@ fn benches(c: &mut Criterion) {
             answers,
         };
         let mut k = 0u64;
-        c.bench_function(&format!("synthesis/{answers}-answers"), |b| {
+        c.bench_function(&format!("{name}/synthesis/{answers}-answers"), |b| {
             b.iter(|| {
                 k += 1;
                 black_box(synthesis.generate(&ctx, &mut Stream::new(1, Purpose::Query, k)))
@@ -67,7 +84,7 @@ fn benches(c: &mut Criterion) {
         });
         let mut k = 0u64;
         c.bench_function(
-            &format!("query/{answers}-answers (sample + synthesize)"),
+            &format!("{name}/query/{answers}-answers (sample + synthesize)"),
             |b| {
                 b.iter(|| {
                     k += 1;
@@ -85,6 +102,9 @@ fn benches(c: &mut Criterion) {
             },
         );
     }
+}
+
+fn planner(c: &mut Criterion, cfg: &EngineConfig) {
     let mut rng = Stream::new(3, Purpose::Run, 0);
     let v = random_vars(&cfg.bounds, &mut rng);
     let scenario = Scenario {
