@@ -223,3 +223,26 @@ fn answer_model_settings_that_do_not_fit_are_refused_with_line_and_key() {
     let o = run(&["oracle", "--preset", "fastest"]);
     assert_input_error(&o, &["--preset", "default or paper"]);
 }
+
+#[test]
+fn acquisition_flag() {
+    let o = run(&[
+        "oracle",
+        "--queries",
+        "3",
+        "--acquisition",
+        "volume",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run(&[
+        "oracle",
+        "--preset",
+        "paper",
+        "--acquisition",
+        "information",
+    ]);
+    assert_input_error(&o, &["--acquisition", "logistic"]);
+    let o = run(&["oracle", "--acquisition", "regret"]);
+    assert_input_error(&o, &["--acquisition", "information or volume"]);
+}

@@ -23,6 +23,10 @@ pub struct EngineArgs {
     /// or `paper` (the paper's exact method: eq. 14, volume removal, strict answers).
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
+    /// Acquisition function, over the preset and the config file: `information` (mutual
+    /// information, bits) or `volume` (the paper's volume removal, eq. 9).
+    #[arg(long, value_name = "NAME")]
+    pub acquisition: Option<String>,
 }
 
 /// Overrides of the oracle section, checked one flag at a time.
@@ -51,6 +55,24 @@ pub fn resolve(
     if let Some(name) = &args.preset {
         cfg.apply_preset(name)
             .map_err(|e| InputError::flag("--preset", e))?;
+    }
+    if let Some(a) = &args.acquisition {
+        let acquisition = drivepref::query::Acquisition::parse(a).ok_or_else(|| {
+            InputError::flag(
+                "--acquisition",
+                format!("unknown acquisition `{a}`: expected information or volume"),
+            )
+        })?;
+        if acquisition == drivepref::query::Acquisition::Information
+            && drivepref::reward::UpdateRule::parse(&cfg.posterior.update)
+                == Some(drivepref::reward::UpdateRule::Hinge)
+        {
+            return Err(InputError::flag(
+                "--acquisition",
+                "information needs the logistic answer model; the hinge (eq. 14, --preset paper) is not a probability",
+            ));
+        }
+        cfg.synthesis.acquisition = a.clone();
     }
     if let Some(seed) = args.seed {
         cfg.oracle.seed = seed;
