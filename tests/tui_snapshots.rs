@@ -249,6 +249,12 @@ fn about_equal_and_skip_are_answers_and_surprises_are_flagged() {
         ),
         "{s}"
     );
+    // "About equal" is a weak statement, not a contradiction.
+    if let Some(q) = h.app.query.as_mut() {
+        q.previous = Some((Answer::Equal, 0.04));
+    }
+    assert!(h.app.surprising_answer().is_none());
+    assert!(!side_text(&h.screen(120, 40)).contains("contradicts"));
 }
 
 #[test]

@@ -119,11 +119,12 @@ impl App {
     }
 
     /// The previous answer, if the posterior found it very unlikely (p < 0.1): a possible slip.
+    /// Only a strict answer (A or B) can contradict, and only once two answers came before it.
     pub fn surprising_answer(&self) -> Option<(Answer, f64)> {
-        self.query
-            .as_ref()
-            .and_then(|q| q.previous)
-            .filter(|(_, p)| *p < SURPRISE_BELOW)
+        let q = self.query.as_ref()?;
+        q.previous
+            .filter(|(a, p)| matches!(a, Answer::A | Answer::B) && *p < SURPRISE_BELOW)
+            .filter(|_| q.index >= 4)
     }
 
     /// Apply a message; returns the requests for the engine.
