@@ -325,14 +325,11 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
     let written = write_outputs(&dir, &plan, &outcome, &checkpoints, &meta)?;
     let curves = curves::curves(&plan, &outcome);
     for c in &curves {
-        let last = c.mean.last().copied().unwrap_or(f64::NAN);
-        println!(
-            "{:<40} runs={:<3} m@{}={:.4}",
-            plots::label(&plan, c.arm),
-            c.runs,
-            plan.queries,
-            last
-        );
+        let name = plots::label(&plan, c.arm);
+        match c.mean.last().filter(|m| m.is_finite()) {
+            Some(last) => println!("{name:<40} runs={:<3} m@{}={last:.4}", c.runs, plan.queries),
+            None => println!("{name:<40} runs=0   (no run finished)"),
+        }
     }
     println!(
         "wall {:.1} s on {} threads; {} of {} runs",
