@@ -5,18 +5,6 @@
 mod common;
 use common::*;
 
-/// m after the last answer of `drivepref oracle` with `args`.
-fn final_m(args: &[&str]) -> f64 {
-    let o = run(args);
-    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
-    let out = stdout(&o);
-    let last = out.lines().last().expect("final line");
-    last.split_whitespace()
-        .find_map(|f| f.strip_prefix("m="))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| panic!("no m in `{last}`"))
-}
-
 fn mean_over_seeds(extra: &[&str], queries: usize) -> (f64, Vec<f64>) {
     let q = queries.to_string();
     let ms: Vec<f64> = (1..=10)

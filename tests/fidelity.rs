@@ -5,8 +5,8 @@
 mod common;
 use common::*;
 
-fn final_m(method: &str, seed: u64) -> f64 {
-    let o = run(&[
+fn final_m_of(method: &str, seed: u64) -> f64 {
+    final_m(&[
         "oracle",
         "--preset",
         "paper",
@@ -14,21 +14,14 @@ fn final_m(method: &str, seed: u64) -> f64 {
         method,
         "--seed",
         &seed.to_string(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
-    let last = out.lines().last().expect("final line");
-    last.split_whitespace()
-        .find_map(|f| f.strip_prefix("m="))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| panic!("no m in `{last}`"))
+    ])
 }
 
 #[test]
 fn active_beats_non_active_as_in_the_paper() {
     let seeds = 1..=5u64;
-    let active: Vec<f64> = seeds.clone().map(|s| final_m("active", s)).collect();
-    let non_active: Vec<f64> = seeds.map(|s| final_m("non-active", s)).collect();
+    let active: Vec<f64> = seeds.clone().map(|s| final_m_of("active", s)).collect();
+    let non_active: Vec<f64> = seeds.map(|s| final_m_of("non-active", s)).collect();
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let (a, n) = (mean(&active), mean(&non_active));
     eprintln!("active {active:?} mean {a:.4}; non-active {non_active:?} mean {n:.4}");

@@ -83,79 +83,55 @@ impl AdaptiveMetropolis {
     /// Draw `config.samples` samples of `posterior` from a fresh chain. The state is w, plus
     /// log β and log δ when the answer model learns them (their samples go to `Samples::params`).
     pub fn sample(&self, posterior: &Posterior, rng: &mut Stream) -> Samples {
+        let m = posterior.model;
+        match usize::from(m.beta.is_learned()) + usize::from(m.delta.is_learned()) {
+            0 => self.sample_state::<W_DIM>(posterior, rng),
+            1 => self.sample_state::<{ W_DIM + 1 }>(posterior, rng),
+            _ => self.sample_state::<{ W_DIM + 2 }>(posterior, rng),
+        }
+    }
+
+    /// The chain over (w, [log β], [log δ]) with D = 5 + the number of learned parameters.
+    fn sample_state<const D: usize>(&self, posterior: &Posterior, rng: &mut Stream) -> Samples {
         let model = posterior.model;
-        let beta = model.beta;
-        let delta = model.delta;
-        let w_of = |x: &[f64]| -> Weights { [x[0], x[1], x[2], x[3], x[4]] };
-        match (beta.is_learned(), delta.is_learned()) {
-            (false, false) => {
-                let (states, acceptance) = self.chain::<W_DIM>(
-                    |x| posterior.log_density(&w_of(x.as_slice())),
-                    SVector::zeros(),
-                    rng,
-                );
-                Samples {
-                    w: states.iter().map(|x| w_of(x.as_slice())).collect(),
-                    params: Vec::new(),
-                    acceptance,
-                }
+        let beta_at = model.beta.is_learned().then_some(W_DIM);
+        let delta_at = model
+            .delta
+            .is_learned()
+            .then_some(W_DIM + usize::from(beta_at.is_some()));
+        let params = |x: &SVector<f64, D>| {
+            (
+                beta_at.map_or(model.beta.center(), |i| x[i].exp()),
+                delta_at.map_or(model.delta.center(), |i| x[i].exp()),
+            )
+        };
+        let log_prior = |x: &SVector<f64, D>| {
+            beta_at.map_or(0.0, |i| model.beta.log_prior(x[i]))
+                + delta_at.map_or(0.0, |i| model.delta.log_prior(x[i]))
+        };
+        let w_of = |x: &SVector<f64, D>| -> Weights { [x[0], x[1], x[2], x[3], x[4]] };
+        let mut start = SVector::<f64, D>::zeros();
+        for (at, p) in [(beta_at, model.beta), (delta_at, model.delta)] {
+            if let Some(i) = at {
+                start[i] = p.center().ln();
             }
-            (true, false) => {
-                let mut start = SVector::<f64, 6>::zeros();
-                start[5] = beta.center().ln();
-                let d = delta.center();
-                let (states, acceptance) = self.chain::<6>(
-                    |x| {
-                        let b = x[5].exp();
-                        posterior.log_density_with(&w_of(x.as_slice()), b, d) + beta.log_prior(x[5])
-                    },
-                    start,
-                    rng,
-                );
-                Samples {
-                    w: states.iter().map(|x| w_of(x.as_slice())).collect(),
-                    params: states.iter().map(|x| (x[5].exp(), d)).collect(),
-                    acceptance,
-                }
-            }
-            (false, true) => {
-                let mut start = SVector::<f64, 6>::zeros();
-                start[5] = delta.center().ln();
-                let b = beta.center();
-                let (states, acceptance) = self.chain::<6>(
-                    |x| {
-                        let d = x[5].exp();
-                        posterior.log_density_with(&w_of(x.as_slice()), b, d)
-                            + delta.log_prior(x[5])
-                    },
-                    start,
-                    rng,
-                );
-                Samples {
-                    w: states.iter().map(|x| w_of(x.as_slice())).collect(),
-                    params: states.iter().map(|x| (b, x[5].exp())).collect(),
-                    acceptance,
-                }
-            }
-            (true, true) => {
-                let mut start = SVector::<f64, 7>::zeros();
-                start[5] = beta.center().ln();
-                start[6] = delta.center().ln();
-                let (states, acceptance) = self.chain::<7>(
-                    |x| {
-                        posterior.log_density_with(&w_of(x.as_slice()), x[5].exp(), x[6].exp())
-                            + beta.log_prior(x[5])
-                            + delta.log_prior(x[6])
-                    },
-                    start,
-                    rng,
-                );
-                Samples {
-                    w: states.iter().map(|x| w_of(x.as_slice())).collect(),
-                    params: states.iter().map(|x| (x[5].exp(), x[6].exp())).collect(),
-                    acceptance,
-                }
-            }
+        }
+        let (states, acceptance) = self.chain::<D>(
+            |x| {
+                let (b, d) = params(x);
+                posterior.log_density_with(&w_of(x), b, d) + log_prior(x)
+            },
+            start,
+            rng,
+        );
+        Samples {
+            w: states.iter().map(w_of).collect(),
+            params: if D == W_DIM {
+                Vec::new()
+            } else {
+                states.iter().map(params).collect()
+            },
+            acceptance,
         }
     }
 

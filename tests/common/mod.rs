@@ -57,3 +57,15 @@ pub fn line_of(path: &PathBuf, needle: &str) -> usize {
         .expect("needle")
         + 1
 }
+
+/// m after the last answer of a `drivepref oracle` run with `args` (its `final:` line).
+pub fn final_m(args: &[&str]) -> f64 {
+    let o = run(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    let out = stdout(&o);
+    let last = out.lines().last().expect("final line");
+    last.split_whitespace()
+        .find_map(|f| f.strip_prefix("m="))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no m in `{last}`"))
+}
