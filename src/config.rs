@@ -222,7 +222,8 @@ pub fn parse_weights(s: &str) -> Result<Weights, String> {
     normalized(&w)
 }
 
-fn normalized(w: &[f64]) -> Result<Weights, String> {
+/// Exactly five finite weights, not all zero, scaled to unit norm.
+pub fn normalized(w: &[f64]) -> Result<Weights, String> {
     let arr: Weights = w
         .try_into()
         .map_err(|_| format!("needs exactly 5 weights, got {}", w.len()))?;
@@ -238,31 +239,6 @@ fn normalized(w: &[f64]) -> Result<Weights, String> {
 
 /// The named presets of `--preset`.
 pub const PRESETS: [&str; 2] = ["default", "paper"];
-
-/// The learner's settings a preset fixes: the answer model, the acquisition and the sampler.
-#[derive(Clone, Debug, PartialEq)]
-struct LearnerSettings {
-    posterior: PosteriorSection,
-    acquisition: String,
-}
-
-impl LearnerSettings {
-    /// The paper's exact method (Sec. IV–VI, and the original code's sampler settings).
-    fn paper() -> Self {
-        LearnerSettings {
-            posterior: PosteriorSection::paper(),
-            acquisition: Acquisition::Volume.name().into(),
-        }
-    }
-
-    /// drivepref's defaults: the best combination measured (README, "Asking fewer questions").
-    fn default_settings() -> Self {
-        LearnerSettings {
-            posterior: PosteriorSection::default(),
-            acquisition: SynthesisSection::default().acquisition,
-        }
-    }
-}
 
 impl PosteriorSection {
     /// The paper's: eq. 14, β = 1, strict answers, no lapse, M = 2000, thin 10, burn-in 1000.
@@ -290,9 +266,15 @@ impl Config {
     /// Set the learner's settings (answer model, acquisition, sampler) to those of a preset;
     /// everything else (world, oracle, TUI, synthesis limits) stays. Err names the presets.
     pub fn apply_preset(&mut self, name: &str) -> Result<(), String> {
-        let l = match name {
-            "paper" => LearnerSettings::paper(),
-            "default" => LearnerSettings::default_settings(),
+        // The learner's settings a preset fixes: the answer model, the sampler, the acquisition.
+        let (posterior, acquisition) = match name {
+            // The paper's exact method (Sec. IV–VI, and the original code's sampler settings).
+            "paper" => (PosteriorSection::paper(), Acquisition::Volume.name().into()),
+            // drivepref's defaults: the best combination measured (README).
+            "default" => (
+                PosteriorSection::default(),
+                SynthesisSection::default().acquisition,
+            ),
             _ => {
                 return Err(format!(
                     "unknown preset `{name}`: expected {}",
@@ -300,8 +282,8 @@ impl Config {
                 ));
             }
         };
-        self.posterior = l.posterior;
-        self.synthesis.acquisition = l.acquisition;
+        self.posterior = posterior;
+        self.synthesis.acquisition = acquisition;
         Ok(())
     }
 
@@ -331,6 +313,13 @@ impl Config {
                 Err(err(section, key, format!("must be a number > 0, got {v}")))
             }
         };
+        let non_negative = |section: &str, key: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(err(section, key, format!("must be ≥ 0, got {v}")))
+            }
+        };
         let at_least_one = |section: &str, key: &str, v: u64| {
             if v >= 1 {
                 Ok(())
@@ -340,13 +329,7 @@ impl Config {
         };
         let w = &self.world;
         positive("world", "dt", w.dt)?;
-        if !(w.friction.is_finite() && w.friction >= 0.0) {
-            return Err(err(
-                "world",
-                "friction",
-                format!("must be ≥ 0, got {}", w.friction),
-            ));
-        }
+        non_negative("world", "friction", w.friction)?;
         let p = &self.posterior;
         let rule = UpdateRule::parse(&p.update).ok_or_else(|| {
             err(
@@ -361,13 +344,7 @@ impl Config {
         positive("posterior", "beta", p.beta)?;
         positive("posterior", "beta_log_sd", p.beta_log_sd)?;
         positive("posterior", "tie_margin_log_sd", p.tie_margin_log_sd)?;
-        if !(p.tie_margin.is_finite() && p.tie_margin >= 0.0) {
-            return Err(err(
-                "posterior",
-                "tie_margin",
-                format!("must be ≥ 0, got {}", p.tie_margin),
-            ));
-        }
+        non_negative("posterior", "tie_margin", p.tie_margin)?;
         if p.learn_tie_margin && p.tie_margin <= 0.0 {
             return Err(err(
                 "posterior",
@@ -420,7 +397,7 @@ impl Config {
                 ),
             )
         })?;
-        if acquisition == Acquisition::Information && rule == UpdateRule::Hinge {
+        if !acquisition.fits(rule) {
             return Err(err(
                 "synthesis",
                 "acquisition",
@@ -438,20 +415,8 @@ impl Config {
                 format!("must be ≤ 1000, got {}", s.restarts),
             ));
         }
-        if !(s.tol_grad.is_finite() && s.tol_grad >= 0.0) {
-            return Err(err(
-                "synthesis",
-                "tol_grad",
-                format!("must be ≥ 0, got {}", s.tol_grad),
-            ));
-        }
-        if !(s.tol_cost.is_finite() && s.tol_cost >= 0.0) {
-            return Err(err(
-                "synthesis",
-                "tol_cost",
-                format!("must be ≥ 0, got {}", s.tol_cost),
-            ));
-        }
+        non_negative("synthesis", "tol_grad", s.tol_grad)?;
+        non_negative("synthesis", "tol_cost", s.tol_cost)?;
         let o = &self.oracle;
         let method = Method::parse(&o.method).ok_or_else(|| {
             err(
@@ -468,13 +433,7 @@ impl Config {
         at_least_one("oracle", "queries", o.queries as u64)?;
         let t = &self.tui;
         at_least_one("tui", "queries", t.queries as u64)?;
-        if !(t.stop_below_bits.is_finite() && t.stop_below_bits >= 0.0) {
-            return Err(err(
-                "tui",
-                "stop_below_bits",
-                format!("must be ≥ 0, got {}", t.stop_below_bits),
-            ));
-        }
+        non_negative("tui", "stop_below_bits", t.stop_below_bits)?;
         let plot = PlotStyle::parse(&t.plot).ok_or_else(|| {
             err(
                 "tui",

@@ -28,17 +28,19 @@ pub struct EngineConfig {
 }
 
 impl Default for EngineConfig {
-    /// The compiled-in defaults of `config.toml` (drivepref's measured best).
+    /// The compiled-in defaults of `config.toml` (drivepref's measured best). They are not
+    /// user input, and a test checks that they validate.
     fn default() -> Self {
         crate::config::Config::default()
             .validate("defaults", "")
             .map(|v| v.engine)
-            .unwrap_or_else(|_| EngineConfig::paper())
+            .expect("the compiled-in defaults are valid")
     }
 }
 
 impl EngineConfig {
-    /// The paper's method with the original code's settings (`--preset paper`).
+    /// The paper's method with the original code's settings, in engine terms; a test checks that
+    /// `--preset paper` yields exactly this.
     pub fn paper() -> Self {
         EngineConfig {
             world: World::default(),
@@ -69,6 +71,27 @@ impl Timing {
     }
 }
 
+/// What the posterior expects of a query.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Expectation {
+    /// The expected information of its answer, in bits.
+    pub information_bits: f64,
+    /// The posterior predictive P(A), P(B), P(about equal).
+    pub predictive: [f64; 3],
+}
+
+impl Expectation {
+    /// The posterior predictive probability of `answer`; a skip is certain (1).
+    pub fn probability(&self, answer: Answer) -> f64 {
+        match answer {
+            Answer::A => self.predictive[0],
+            Answer::B => self.predictive[1],
+            Answer::Equal => self.predictive[2],
+            Answer::Skip => 1.0,
+        }
+    }
+}
+
 /// One elicitation: the posterior, its current samples, and the query on screen.
 pub struct Elicitation {
     config: EngineConfig,
@@ -91,7 +114,7 @@ impl Elicitation {
         e
     }
 
-    /// Rebuild from recorded answers (resume, replay, a reference prior): each (query, answer)
+    /// Rebuild from recorded answers (resume, replay): each (query, answer)
     /// is added without re-synthesis; the samples are those of the last posterior.
     pub fn with_history(config: EngineConfig, history: &[(Query, Answer)]) -> Self {
         Elicitation::with_reference_and_history(config, &[], history)
@@ -241,11 +264,6 @@ impl Elicitation {
         self.asked.len()
     }
 
-    /// Number of comparisons taken from a reference session.
-    pub fn reference_answers(&self) -> usize {
-        self.reference
-    }
-
     pub fn timing(&self) -> Timing {
         self.timing
     }
@@ -254,21 +272,15 @@ impl Elicitation {
         &self.config
     }
 
-    /// The posterior predictive probability of `answer` to `query` under the current samples
-    /// (before the answer is added). Skips are certain (1).
-    pub fn answer_probability(&self, query: &Query, answer: Answer) -> f64 {
-        let p = crate::query::predictive(&self.samples, &self.config.model, &query.psi);
-        match answer {
-            Answer::A => p[0],
-            Answer::B => p[1],
-            Answer::Equal => p[2],
-            Answer::Skip => 1.0,
+    /// What the current samples expect of `query` (before it is answered): the stopping advice
+    /// and the probability of each answer.
+    pub fn expect(&self, query: &Query) -> Expectation {
+        let (information_bits, predictive) =
+            crate::query::expectation(&self.samples, &self.config.model, &query.psi);
+        Expectation {
+            information_bits,
+            predictive,
         }
-    }
-
-    /// The expected information (bits) an answer to `query` would give: the stopping advice.
-    pub fn expected_information(&self, query: &Query) -> f64 {
-        crate::query::expected_information(&self.samples, &self.config.model, &query.psi)
     }
 
     /// m (eq. 18) of the current samples against `w_true`.

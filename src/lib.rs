@@ -1,12 +1,15 @@
 //! drivepref: learn how a person wants a car to drive from their answers to "A or B?".
 //!
 //! An implementation of Sadigh, Dragan, Sastry & Seshia, *Active Preference-Based Learning of
-//! Reward Functions*, RSS 2017. The library is the engine; the binary's faces (TUI, headless
-//! oracle, replay, experiments) drive [`elicit::Elicitation`].
+//! Reward Functions*, RSS 2017. The engine is [`elicit::Elicitation`]; every face drives it:
+//! the [`tui`], the headless [`oracle`], [`session`] replay and the [`experiment`] runner. The
+//! binary only parses the command line and calls them.
 //!
-//! Layers, lowest first: [`world`] (dynamics, road, features), [`reward`] (posterior, sampler,
-//! metric), [`optim`] and [`plan`], [`query`] (synthesis and baselines), [`teacher`],
-//! [`elicit`] (the loop), [`oracle`] (a simulated user driving the loop), [`config`].
+//! Layers, lowest first: [`world`] (dynamics, road, features), [`reward`] (answer model,
+//! posterior, sampler, metric), [`optim`] and [`plan`], [`query`] (synthesis, baselines,
+//! acquisitions), [`teacher`], [`elicit`] (the loop), [`oracle`] (a simulated user driving the
+//! loop), [`session`] (journals), [`likert`], [`experiment`], [`tui`]; [`config`] checks what
+//! they are given.
 
 // Index loops over small fixed-size arrays read like the equations they implement.
 #![allow(clippy::needless_range_loop)]

@@ -7,10 +7,9 @@ use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
 use crate::world::scenario::NamedScenario;
 use crate::world::{Bounds, HORIZON, Trajectory, World};
-use serde::{Deserialize, Serialize};
 
 /// The three conditions of the study.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Condition {
     /// w* = E[w], the learned weights.
     Learned,
@@ -102,8 +101,8 @@ pub fn build_items(
         });
         for cond in [Condition::Slight, Condition::Large] {
             let mut best: Option<(f64, Weights, Trajectory)> = None;
+            let sd = cond.noise_scale() * scale;
             for _ in 0..MAX_DRAWS {
-                let sd = cond.noise_scale() * scale;
                 let w: Weights = std::array::from_fn(|i| learned[i] + sd * rng.normal());
                 let t = optimal_trajectory(world, bounds, sc, &w, settings);
                 let d = t.max_distance(&base);

@@ -4,7 +4,7 @@ use crate::elicit::Elicitation;
 use crate::query::Query;
 use crate::reward::{Answer, Weights};
 use crate::rng::{Purpose, Stream};
-use crate::session::{Event, QueryRecord, SessionLog};
+use crate::session::{Event, SessionLog};
 use crate::stats::{median, quantile};
 use crate::teacher::Teacher;
 use serde::Serialize;
@@ -65,18 +65,12 @@ pub fn run(
         let k = engine.answers();
         let query = engine.next_query().clone();
         let timing = engine.timing();
-        if already_shown.take().as_ref() != Some(&query) {
-            log.record(&Event::Query(QueryRecord {
-                index: k + 1,
-                query: query.clone(),
-                sample_ms: timing.sample_ms,
-                generate_ms: timing.generate_ms,
-            }))?;
-        }
+        log.record_shown(k + 1, &query, timing, &mut already_shown)?;
         let mut rng = Stream::new(seed, Purpose::Teacher, k as u64);
         let answer = teacher.answer(&engine.config().world, w_true, &query, &mut rng);
-        let information_bits = engine.expected_information(&query);
-        let answer_probability = engine.answer_probability(&query, answer);
+        let expected = engine.expect(&query);
+        let information_bits = expected.information_bits;
+        let answer_probability = expected.probability(answer);
         engine.answer(answer);
         let m = engine.alignment(w_true);
         log.record(&Event::Answer {

@@ -70,16 +70,12 @@ impl Teacher {
         query: &Query,
         rng: &mut Stream,
     ) -> Answer {
-        let ideal = if dot(w_true, &query.psi) >= 0.0 {
-            Answer::A
-        } else {
-            Answer::B
-        };
+        let ideal = ideal_answer(w_true, &query.psi);
         match *self {
             Teacher::Ideal => ideal,
             Teacher::Flip(p) => {
                 if rng.bernoulli(p) {
-                    flip(ideal)
+                    ideal.flipped()
                 } else {
                     ideal
                 }
@@ -103,8 +99,13 @@ impl Teacher {
     }
 }
 
-fn flip(a: Answer) -> Answer {
-    a.flipped()
+/// The ideal user's answer to a query with feature difference ψ: A iff w_true·ψ ≥ 0.
+pub fn ideal_answer(w_true: &Weights, psi: &Weights) -> Answer {
+    if dot(w_true, psi) >= 0.0 {
+        Answer::A
+    } else {
+        Answer::B
+    }
 }
 
 impl fmt::Display for Teacher {

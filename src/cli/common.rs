@@ -63,10 +63,8 @@ pub fn resolve(
                 format!("unknown acquisition `{a}`: expected information or volume"),
             )
         })?;
-        if acquisition == drivepref::query::Acquisition::Information
-            && drivepref::reward::UpdateRule::parse(&cfg.posterior.update)
-                == Some(drivepref::reward::UpdateRule::Hinge)
-        {
+        let rule = drivepref::reward::UpdateRule::parse(&cfg.posterior.update);
+        if rule.is_some_and(|r| !acquisition.fits(r)) {
             return Err(InputError::flag(
                 "--acquisition",
                 "information needs the logistic answer model; the hinge (eq. 14, --preset paper) is not a probability",
@@ -162,8 +160,7 @@ pub fn weights_from_export(path: &std::path::Path) -> Result<drivepref::reward::
     } else {
         toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?
     };
-    let joined: Vec<String> = export.w_true.iter().map(f64::to_string).collect();
-    parse_weights(&joined.join(","))
+    drivepref::config::normalized(&export.w_true)
 }
 
 /// A journal read and rebuilt (not opened for writing).
@@ -186,6 +183,38 @@ pub fn read_journal_reporting(
         );
     }
     Ok(journal)
+}
+
+/// Every comparison a recorded session's posterior holds (for `run --prior`), read and checked
+/// as `open_readonly` does, without sampling its posterior.
+pub fn prior_comparisons(
+    path: &std::path::Path,
+) -> Result<Vec<drivepref::reward::Comparison>, InputError> {
+    use drivepref::session::replay;
+    let shown = path.display().to_string();
+    let journal = read_journal_reporting(path)?;
+    replay::header_config(&shown, &journal.header)?;
+    let rebuilt = replay::rebuild(&shown, &journal)?;
+    Ok(replay::comparisons_of(&journal.header, &rebuilt))
+}
+
+/// Create a new session journal; an existing one is an input error whose message ends with
+/// `hint` (the journal is never overwritten).
+pub fn create_journal(
+    path: &std::path::Path,
+    header: &drivepref::session::Header,
+    hint: &str,
+) -> Result<drivepref::session::JournalWriter, super::CliError> {
+    drivepref::session::JournalWriter::create(path, header).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::AlreadyExists {
+            super::CliError::Input(InputError::new(
+                path.display().to_string(),
+                format!("already exists; {hint}"),
+            ))
+        } else {
+            super::CliError::Io(format!("cannot create {}: {e}", path.display()))
+        }
+    })
 }
 
 /// Read a journal and rebuild its final posterior.

@@ -92,7 +92,7 @@ fn settings(args: &ExperimentArgs) -> Result<Vec<(String, ValidConfig)>, InputEr
         let name = match (&engine.preset, &engine.config) {
             (Some(p), _) => p.clone(),
             (None, Some(p)) => p.display().to_string(),
-            (None, None) => "default".to_string(),
+            (None, None) => "paper".to_string(),
         };
         return Ok(vec![(name, cfg)]);
     };
@@ -183,41 +183,6 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
     })
 }
 
-/// Seconds since the Unix epoch as a UTC civil date-time (Howard Hinnant's days-to-civil).
-fn utc(secs: u64) -> (i64, u32, u32, u32, u32, u32) {
-    let days = (secs / 86_400) as i64;
-    let rem = secs % 86_400;
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    (
-        y,
-        m,
-        d,
-        (rem / 3600) as u32,
-        (rem / 60 % 60) as u32,
-        (rem % 60) as u32,
-    )
-}
-
-fn now_utc() -> (String, String) {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    let (y, mo, d, h, mi, s) = utc(secs);
-    (
-        format!("{y:04}-{mo:02}-{d:02}T{h:02}:{mi:02}:{s:02}Z"),
-        format!("{y:04}-{mo:02}-{d:02}T{h:02}-{mi:02}-{s:02}Z"),
-    )
-}
-
 fn progress_bar(plan: &Plan, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
@@ -239,23 +204,21 @@ fn write_file(path: &Path, contents: &[u8]) -> Result<(), CliError> {
         .map_err(|e| CliError::Io(format!("cannot write {}: {e}", path.display())))
 }
 
-/// Write every output of the experiment into `dir`; returns the files written.
+/// Write every output of the experiment into `dir` (which exists); returns the files written.
 fn write_outputs(
     dir: &Path,
     plan: &Plan,
     outcome: &Outcome,
+    curves: &[curves::Curve],
     checkpoints: &[usize],
     meta: &report::Meta,
 ) -> Result<Vec<PathBuf>, CliError> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| CliError::Io(format!("cannot create {}: {e}", dir.display())))?;
-    let curves = curves::curves(plan, outcome);
     let mut csv = Vec::new();
     report::write_csv(plan, outcome, &mut csv)
         .map_err(|e| CliError::Io(format!("cannot format m.csv: {e}")))?;
-    let summary = report::summary(plan, outcome, &curves, checkpoints, meta);
+    let summary = report::summary(plan, outcome, curves, checkpoints, meta);
     let convergence =
-        plots::convergence_svg(plan, outcome, &curves).map_err(|e| CliError::Io(e.to_string()))?;
+        plots::convergence_svg(plan, curves).map_err(|e| CliError::Io(e.to_string()))?;
     let weights = plots::weights_svg(plan, outcome).map_err(|e| CliError::Io(e.to_string()))?;
     let files = [
         ("m.csv", csv),
@@ -280,7 +243,8 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
             .filter(|&q| q >= 1)
             .ok_or_else(|| format!("`{c}` is not a query number ≥ 1"))
     })?;
-    let (started, stamp) = now_utc();
+    let started = drivepref::session::utc_now();
+    let stamp = started.replace(':', "-");
     let dir = args
         .out
         .clone()
@@ -322,8 +286,8 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
         eprintln!("stopped before any run finished; nothing written");
         return Ok(130);
     }
-    let written = write_outputs(&dir, &plan, &outcome, &checkpoints, &meta)?;
     let curves = curves::curves(&plan, &outcome);
+    let written = write_outputs(&dir, &plan, &outcome, &curves, &checkpoints, &meta)?;
     for c in &curves {
         let name = plots::label(&plan, c.arm);
         match c.mean.last().filter(|m| m.is_finite()) {
@@ -346,18 +310,4 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
         return Ok(130);
     }
     Ok(0)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn civil_dates() {
-        assert_eq!(utc(0), (1970, 1, 1, 0, 0, 0));
-        // 2026-12-13T07:38:02Z
-        assert_eq!(utc(1_797_147_482), (2026, 12, 13, 7, 38, 2));
-        // 2024-02-29T23:59:59Z, a leap day.
-        assert_eq!(utc(1_709_251_199), (2024, 2, 29, 23, 59, 59));
-    }
 }

@@ -1,11 +1,11 @@
 //! `drivepref oracle`: a simulated user answers every query, headless.
 
 use super::CliError;
-use super::common::{EngineArgs, OracleOverrides, open_for_resume, resolve};
+use super::common::{EngineArgs, OracleOverrides, create_journal, open_for_resume, resolve};
 use clap::Args;
 use drivepref::elicit::Elicitation;
 use drivepref::oracle::{self, StepReport};
-use drivepref::session::{Header, JournalWriter, NullLog, SessionLog};
+use drivepref::session::{Header, NullLog, SessionLog};
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
@@ -76,16 +76,11 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             let log: Box<dyn SessionLog> = match &args.session {
                 Some(path) => {
                     let header = Header::new("oracle", &cfg, cfg.oracle.queries, &[]);
-                    Box::new(JournalWriter::create(path, &header).map_err(|e| {
-                    if e.kind() == std::io::ErrorKind::AlreadyExists {
-                        CliError::Input(drivepref::input_error::InputError::new(
-                            path.display().to_string(),
-                            "already exists; use --resume to continue it, or choose another path",
-                        ))
-                    } else {
-                        io_err(&format!("cannot create {}", path.display()), e)
-                    }
-                })?)
+                    Box::new(create_journal(
+                        path,
+                        &header,
+                        "use --resume to continue it, or choose another path",
+                    )?)
                 }
                 None => Box::new(NullLog),
             };

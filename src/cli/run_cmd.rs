@@ -1,12 +1,14 @@
 //! `drivepref run` (the default) and `drivepref resume`: the interactive TUI.
 
 use super::CliError;
-use super::common::{EngineArgs, OracleOverrides, open_for_resume, open_readonly, resolve};
+use super::common::{
+    EngineArgs, OracleOverrides, create_journal, open_for_resume, prior_comparisons, resolve,
+};
 use clap::Args;
 use drivepref::config::PlotStyle;
 use drivepref::elicit::Elicitation;
 use drivepref::input_error::InputError;
-use drivepref::session::{Header, JournalWriter, replay};
+use drivepref::session::{Header, replay};
 use drivepref::tui::{self, app::App, worker::EngineTask};
 use drivepref::world::scenario::NamedScenario;
 use drivepref::world::scenario_file::{builtin_scenarios, load_scenario_dir};
@@ -91,29 +93,27 @@ pub fn run(args: &RunArgs) -> Result<i32, CliError> {
     let plot = plot_style(&args.plot, cfg.tui.plot)?;
     let scenarios = scenarios(&args.scenarios)?;
     let reference = match &args.prior {
-        Some(p) => {
-            let o = open_readonly(p)?;
-            o.engine.posterior().comparisons().to_vec()
-        }
+        Some(p) => prior_comparisons(p)?,
         None => Vec::new(),
     };
     require_terminal()?;
     let path = args.session.clone().unwrap_or_else(default_session_path);
     let header = Header::new("run", &cfg, cfg.tui.queries, &reference);
-    let writer = JournalWriter::create(&path, &header).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::AlreadyExists {
-            CliError::Input(InputError::new(
-                path.display().to_string(),
-                "already exists; `drivepref resume` continues it",
-            ))
-        } else {
-            CliError::Io(format!("cannot create {}: {e}", path.display()))
-        }
-    })?;
+    let writer = create_journal(&path, &header, "`drivepref resume` continues it")?;
     let engine = Elicitation::with_reference_and_history(cfg.engine.clone(), &reference, &[]);
     let task = EngineTask::new(engine, Box::new(writer), cfg.tui.queries, scenarios, None);
+    interact(task, &cfg, plot, &path)
+}
+
+/// Run the TUI over `task` until the person quits; the journal at `path` keeps everything.
+fn interact(
+    task: EngineTask,
+    cfg: &drivepref::config::ValidConfig,
+    plot: PlotStyle,
+    path: &Path,
+) -> Result<i32, CliError> {
     let app = App::new(
-        cfg.tui.queries,
+        task.total,
         plot,
         tui::color_enabled(),
         Some(path.display().to_string()),
@@ -131,16 +131,7 @@ pub fn resume(args: &ResumeArgs) -> Result<i32, CliError> {
     let plot = plot_style(&args.plot, r.config.tui.plot)?;
     let total = r.config.tui.queries;
     let task = EngineTask::new(r.engine, Box::new(r.writer), total, scenarios, r.pending);
-    let app = App::new(
-        total,
-        plot,
-        tui::color_enabled(),
-        Some(args.path.display().to_string()),
-    )
-    .with_stop_below(r.config.tui.stop_below_bits);
-    tui::run(task, app).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
-    eprintln!("session saved in {}", args.path.display());
-    Ok(0)
+    interact(task, &r.config, plot, &args.path)
 }
 
 /// The replay viewer: ←/→ step through the answered queries.

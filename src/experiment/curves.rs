@@ -30,9 +30,13 @@ pub fn m_at(outcome: &Outcome, arm: usize, query: usize) -> Vec<f64> {
 pub fn curves(plan: &Plan, outcome: &Outcome) -> Vec<Curve> {
     (0..plan.arms.len())
         .map(|arm| {
-            let runs = runs_of(outcome, arm).count();
-            let (mean, sd) = (1..=plan.queries)
-                .map(|q| mean_sd(&m_at(outcome, arm, q)))
+            let of_arm: Vec<&RunResult> = runs_of(outcome, arm).collect();
+            let runs = of_arm.len();
+            let (mean, sd) = (0..plan.queries)
+                .map(|q| {
+                    let at: Vec<f64> = of_arm.iter().filter_map(|r| r.m.get(q).copied()).collect();
+                    mean_sd(&at)
+                })
                 .unzip();
             Curve {
                 arm,

@@ -74,6 +74,17 @@ impl Plan {
     pub fn total_runs(&self) -> usize {
         self.arms.len() * self.runs
     }
+
+    /// The distinct (setting, teacher) groups, in sorted order.
+    pub fn groups(&self) -> Vec<(String, String)> {
+        let set: std::collections::BTreeSet<_> = self.arms.iter().map(Arm::group).collect();
+        set.into_iter().collect()
+    }
+
+    /// Whether the arms form more than one group (labels then name setting and teacher).
+    pub fn is_grouped(&self) -> bool {
+        self.arms.iter().any(|a| a.group() != self.arms[0].group())
+    }
 }
 
 /// What one finished run produced.
@@ -181,11 +192,7 @@ fn run_one(
         |step, _| {
             m.push(step.m);
             ms.push(step.ms);
-            let ideal = if crate::reward::dot(&plan.w_true, &step.psi) >= 0.0 {
-                crate::reward::Answer::A
-            } else {
-                crate::reward::Answer::B
-            };
+            let ideal = crate::teacher::ideal_answer(&plan.w_true, &step.psi);
             disagreements += usize::from(step.answer != ideal);
             on_answer();
             if cancel.load(Ordering::Relaxed) {

@@ -4,11 +4,10 @@
 //!   of m at the last query (Fig. 4, middle; feature-space arms lighter beside them: right);
 //! - `weights.svg`: each weight's distribution before and after, w_true dashed (Figs. 2–3).
 
-use super::curves::{Curve, m_at, runs_of};
+use super::curves::{Curve, runs_of};
 use super::{Outcome, Plan};
 use crate::query::{Method, QuerySpace};
 use crate::reward::{W_DIM, Weights, norm};
-use crate::stats::mean_sd;
 use crate::world::FEATURE_NAMES;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -31,10 +30,13 @@ const NON_SYNTHESIS: RGBColor = RGBColor(44, 160, 44);
 
 /// The colour of an arm: by method when the arms form one group, else one per arm.
 fn color_of(plan: &Plan, arm: usize) -> RGBColor {
-    let groups: std::collections::BTreeSet<_> = plan.arms.iter().map(|a| a.group()).collect();
     let a = &plan.arms[arm];
-    let base = if groups.len() > 1 {
-        let group_index = groups.iter().position(|g| *g == a.group()).unwrap_or(0);
+    let base = if plan.is_grouped() {
+        let group_index = plan
+            .groups()
+            .iter()
+            .position(|g| *g == a.group())
+            .unwrap_or(0);
         let methods = Method::ALL.len();
         let method_index = Method::ALL
             .iter()
@@ -63,8 +65,7 @@ fn lighten(c: RGBColor) -> RGBColor {
 /// The label of an arm in legends and on bars.
 pub fn label(plan: &Plan, arm: usize) -> String {
     let a = &plan.arms[arm];
-    let groups: std::collections::BTreeSet<_> = plan.arms.iter().map(|a| a.group()).collect();
-    if groups.len() > 1 {
+    if plan.is_grouped() {
         format!("{} {} {}", a.setting, a.teacher, a.method_label())
     } else {
         a.method_label()
@@ -72,11 +73,7 @@ pub fn label(plan: &Plan, arm: usize) -> String {
 }
 
 /// `convergence.svg`.
-pub fn convergence_svg(
-    plan: &Plan,
-    outcome: &Outcome,
-    curves: &[Curve],
-) -> Result<String, PlotError> {
+pub fn convergence_svg(plan: &Plan, curves: &[Curve]) -> Result<String, PlotError> {
     let e = err("convergence.svg");
     let mut svg = String::new();
     {
@@ -84,7 +81,7 @@ pub fn convergence_svg(
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let (left, right) = root.split_horizontally(860);
         draw_lines(&left, plan, curves).map_err(|x| e(x.to_string()))?;
-        draw_bars(&right, plan, outcome).map_err(|x| e(x.to_string()))?;
+        draw_bars(&right, plan, curves).map_err(|x| e(x.to_string()))?;
         root.present().map_err(|x| e(x.to_string()))?;
     }
     Ok(svg)
@@ -147,7 +144,7 @@ fn draw_lines(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curv
     Ok(())
 }
 
-fn draw_bars(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, outcome: &Outcome) -> DrawResult {
+fn draw_bars(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curve]) -> DrawResult {
     // Trajectory arms first, each feature-space arm right after its trajectory twin.
     let mut order: Vec<usize> = Vec::new();
     for (i, a) in plan.arms.iter().enumerate() {
@@ -197,7 +194,8 @@ fn draw_bars(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, outcome: &Outco
         })
         .draw()?;
     for (pos, &arm) in order.iter().enumerate() {
-        let (m, sd) = mean_sd(&m_at(outcome, arm, plan.queries));
+        let c = &curves[arm];
+        let (m, sd) = (c.mean[plan.queries - 1], c.sd[plan.queries - 1]);
         if m.is_nan() {
             continue;
         }

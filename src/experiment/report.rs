@@ -2,10 +2,10 @@
 //! paper's table, H1/H2 t-tests with a Bonferroni note, an honest account of active against
 //! non-synthesis, and the timings).
 
-use super::curves::{Curve, compare_all_queries, compare_at, m_at, runs_of};
+use super::curves::{Curve, compare_all_queries, compare_at, runs_of};
 use super::{Outcome, Plan};
 use crate::query::{Method, QuerySpace};
-use crate::stats::{PairedTTest, mean_sd, median, quantile};
+use crate::stats::{PairedTTest, median, quantile};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -112,8 +112,7 @@ fn fmt_t(t: &PairedTTest) -> String {
 
 fn arm_name(plan: &Plan, arm: usize) -> String {
     let a = &plan.arms[arm];
-    let groups: std::collections::BTreeSet<_> = plan.arms.iter().map(|a| a.group()).collect();
-    if groups.len() > 1 {
+    if plan.is_grouped() {
         format!("{} ({}, {})", a.method_label(), a.setting, a.teacher)
     } else {
         a.method_label()
@@ -166,14 +165,27 @@ pub fn summary(
         plan.runs,
         plan.queries
     );
-    let first = &plan.arms[0].engine;
+    // Each setting's learner, once (arms of a setting share it).
+    let mut settings: Vec<String> = Vec::new();
+    for a in &plan.arms {
+        let e = &a.engine;
+        let line = format!(
+            "`{}`: update `{}`, acquisition `{}`, M = {} samples",
+            a.setting,
+            e.model.rule.name(),
+            e.synthesis.acquisition.name(),
+            e.sampler.samples
+        );
+        if !settings.contains(&line) {
+            settings.push(line);
+        }
+    }
     let _ = writeln!(
         s,
-        "- Posterior: update `{}`, M = {} samples. m is eq. 18 after each answer. \"disagree\" \
-         is the share of answers that differ from the ideal teacher's (sign of w_true·ψ); \
-         \"worst fall\" is the largest drop of m below its value after that answer, over runs.",
-        first.model.rule.name(),
-        first.sampler.samples
+        "- Settings: {}. m is eq. 18 after each answer. \"disagree\" is the share of answers \
+         that differ from the ideal teacher's (sign of w_true·ψ); \"worst fall\" is the largest \
+         drop of m below its value after that answer, over runs.",
+        settings.join("; ")
     );
     if outcome.cancelled {
         let _ = writeln!(
@@ -216,7 +228,7 @@ pub fn summary(
             100.0 * disagree as f64 / answers.max(1) as f64
         );
         for &q in &cps {
-            let (m, sd) = mean_sd(&m_at(outcome, c.arm, q));
+            let (m, sd) = (c.mean[q - 1], c.sd[q - 1]);
             if m.is_nan() {
                 let _ = write!(s, " — |");
             } else {
@@ -232,7 +244,7 @@ pub fn summary(
     let comps = comparisons(plan);
     if !comps.is_empty() {
         write_t_tests(&mut s, plan, outcome, &comps);
-        write_active_vs_non_synthesis(&mut s, plan, outcome, &comps, &cps);
+        write_active_vs_non_synthesis(&mut s, plan, outcome, curves, &comps, &cps);
     }
 
     let _ = writeln!(
@@ -312,6 +324,7 @@ fn write_active_vs_non_synthesis(
     s: &mut String,
     plan: &Plan,
     outcome: &Outcome,
+    curves: &[Curve],
     comps: &[Comparison],
     cps: &[usize],
 ) {
@@ -335,8 +348,7 @@ fn write_active_vs_non_synthesis(
         };
         let _ = writeln!(s, "{}{space}:", arm_name(plan, c.active));
         for &q in cps {
-            let (ma, _) = mean_sd(&m_at(outcome, c.active, q));
-            let (mb, _) = mean_sd(&m_at(outcome, c.other, q));
+            let (ma, mb) = (curves[c.active].mean[q - 1], curves[c.other].mean[q - 1]);
             let verdict = match compare_at(outcome, c.active, c.other, q) {
                 Some(t) if t.p < 0.05 && t.mean_diff > 0.0 => {
                     format!("**leads** ({}, p = {})", fmt_t(&t), fmt_p(t.p))

@@ -1,4 +1,4 @@
-//! The non-synthesis baseline (Sec. VI): the best, by the same volume objective, of a fixed set
+//! The non-synthesis baseline (Sec. VI): the best, by the same acquisition, of a fixed set
 //! of random query pairs drawn once per run (original method 6, `sampled_traj_alt`, 50 pairs).
 
 use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars};

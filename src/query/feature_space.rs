@@ -4,8 +4,9 @@
 //! methods 2, 3 and 5: `active_phi`, `random_phi`, `sampled_phi_alt`).
 //!
 //! Departure: the original's φ-space methods score with its average-case objective; here they
-//! share the worst-case volume removal (eq. 9) of their trajectory counterparts, so the two
-//! panels of Fig. 4 differ only in the query space.
+//! share the acquisition of their trajectory counterparts (with `--preset paper`, the
+//! worst-case volume removal of eq. 9), so the two panels of Fig. 4 differ only in the query
+//! space.
 
 use super::{Context, Query, QueryGenerator, SynthesisConfig};
 use crate::optim::maximize_in_box;
@@ -38,7 +39,7 @@ fn unit(z: &[f64]) -> (Weights, f64) {
     (std::array::from_fn(|i| z[i] / n), n)
 }
 
-/// Active synthesis in feature space: maximise the volume removed over unit ψ, by L-BFGS on
+/// Active synthesis in feature space: maximise the acquisition over unit ψ, by L-BFGS on
 /// ψ = z/‖z‖ from a random start, with the exact gradient (I − ψψᵀ)·∇ψ/‖z‖.
 pub struct ActiveFeatures {
     cfg: SynthesisConfig,
@@ -59,7 +60,7 @@ impl QueryGenerator for ActiveFeatures {
         let f = |z: &[f64]| {
             let (psi, n) = unit(z);
             let (v, g) = ctx.score(&psi);
-            let along: f64 = (0..W_DIM).map(|i| g[i] * psi[i]).sum();
+            let along = crate::reward::dot(&g, &psi);
             let grad = (0..W_DIM).map(|i| (g[i] - along * psi[i]) / n).collect();
             (v, grad)
         };

@@ -9,14 +9,12 @@ pub mod synthesis;
 use crate::optim;
 use crate::reward::{AnswerModel, Samples, Weights};
 use crate::rng::Stream;
-use crate::world::{Bounds, Control, HORIZON, QUERY_DIM, QueryVars, Scenario, World};
+use crate::world::{Bounds, Control, HORIZON, QUERY_DIM, QueryVars, Scenario, Trajectory, World};
 use serde::{Deserialize, Serialize};
 
 pub use discrete::NonSynthesis;
 pub use non_active::NonActive;
-pub use objective::{
-    Acquisition, expected_information, information_gain, predictive, volume_removal,
-};
+pub use objective::{Acquisition, expectation, information_gain, volume_removal};
 pub use synthesis::ActiveSynthesis;
 
 /// A query: a scenario and two human control sequences, with its feature difference.
@@ -26,7 +24,8 @@ pub struct Query {
     pub vars: Vec<f64>,
     /// ψ = Φ(A) − Φ(B), clipped to norm ≤ 1 (the φ of eq. 7 used by the update).
     pub psi: Weights,
-    /// The volume-removal objective (eq. 9) of this query under the samples it was made for.
+    /// The acquisition value of this query (volume removal, eq. 9, or information in bits)
+    /// under the samples it was made for.
     pub objective: f64,
     /// The generator that made it.
     pub generator: String,
@@ -74,6 +73,24 @@ impl Query {
     pub fn controls_b(&self) -> [Control<f64>; HORIZON] {
         self.parts().controls_b()
     }
+
+    /// The rollouts a person is shown: the other car's, A's and B's.
+    pub fn trajectories(&self, world: &World) -> Shown {
+        let scenario = self.scenario();
+        Shown {
+            other: scenario.other_trajectory(world),
+            a: scenario.human_trajectory(world, &self.controls_a()),
+            b: scenario.human_trajectory(world, &self.controls_b()),
+        }
+    }
+}
+
+/// The three trajectories of a query.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shown {
+    pub other: Trajectory,
+    pub a: Trajectory,
+    pub b: Trajectory,
 }
 
 /// What a generator may look at.

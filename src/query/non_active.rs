@@ -1,5 +1,5 @@
 //! The non-active baseline (Sec. VI, "Conditions"): a uniformly random scenario, with A and B each
-//! optimal for its own posterior sample; no volume objective is optimised.
+//! optimal for its own posterior sample; no acquisition is optimised.
 
 use super::synthesis::initial_query;
 use super::{Context, Query, QueryGenerator, SynthesisConfig};

@@ -34,6 +34,12 @@ impl Acquisition {
         }
     }
 
+    /// Whether it can score queries under `rule`: information needs a probability of each
+    /// answer, which the hinge (eq. 14) is not.
+    pub fn fits(self, rule: crate::reward::UpdateRule) -> bool {
+        !(self == Acquisition::Information && rule == crate::reward::UpdateRule::Hinge)
+    }
+
     /// The value at ψ and its gradient in ψ.
     pub fn evaluate(self, samples: &Samples, model: &AnswerModel, psi: &Weights) -> (f64, Weights) {
         match self {
@@ -80,9 +86,8 @@ pub fn information_gain(samples: &Samples, model: &AnswerModel, psi: &Weights) -
     let mut grad_cond = [0.0; W_DIM];
     for (i, w) in samples.w.iter().enumerate() {
         let (beta, delta) = samples.params_of(i, model);
-        let y = dot(w, psi);
-        for (k, &a) in outcomes.iter().enumerate() {
-            let (p, dp) = model.prob_and_slope(a, y, beta, delta);
+        let probs = model.probs_and_slopes(dot(w, psi), beta, delta);
+        for (k, &(p, dp)) in probs[..outcomes.len()].iter().enumerate() {
             let lp = p.max(1e-300).ln();
             p_bar[k] += p;
             neg_cond_entropy += p * lp;
@@ -109,32 +114,37 @@ pub fn information_gain(samples: &Samples, model: &AnswerModel, psi: &Weights) -
 
 /// The model as a probability of each answer: the hinge (not normalised) is read as the
 /// logistic model of the same β, as eq. 8 reads eq. 14's exponent.
-pub fn probabilistic(model: &AnswerModel) -> AnswerModel {
+fn probabilistic(model: &AnswerModel) -> AnswerModel {
     AnswerModel {
         rule: crate::reward::UpdateRule::Logistic,
         ..*model
     }
 }
 
-/// The posterior predictive P(answer) for a query with feature difference ψ: the mean over the
-/// samples of P(answer | w), for A, B and "about equal" (0 when ties are not modelled).
-pub fn predictive(samples: &Samples, model: &AnswerModel, psi: &Weights) -> [f64; 3] {
+/// What the posterior expects of a query with feature difference ψ, in one pass over the
+/// samples: the expected information of its answer in bits (the value of
+/// [`information_gain`] for the model read as a probability), and the posterior predictive
+/// P(answer) for A, B and "about equal" (0 when ties are not modelled).
+pub fn expectation(samples: &Samples, model: &AnswerModel, psi: &Weights) -> (f64, [f64; 3]) {
     let m = probabilistic(model);
-    let mut p = [0.0; 3];
+    let outcomes = m.outcomes().len();
+    let mut p_bar = [0.0; 3];
+    let mut neg_cond_entropy = 0.0;
     for (i, w) in samples.w.iter().enumerate() {
         let (beta, delta) = samples.params_of(i, &m);
-        let y = dot(w, psi);
-        for (k, &a) in m.outcomes().iter().enumerate() {
-            p[k] += m.prob_and_slope(a, y, beta, delta).0;
+        let probs = m.probs_and_slopes(dot(w, psi), beta, delta);
+        for (k, &(p, _)) in probs[..outcomes].iter().enumerate() {
+            p_bar[k] += p;
+            neg_cond_entropy += p * p.max(1e-300).ln();
         }
     }
     let n = samples.w.len().max(1) as f64;
-    p.map(|x| x / n)
-}
-
-/// The expected information of a query, in bits (what stopping advice compares with ε).
-pub fn expected_information(samples: &Samples, model: &AnswerModel, psi: &Weights) -> f64 {
-    information_gain(samples, &probabilistic(model), psi).0
+    let predictive = p_bar.map(|x| x / n);
+    let mut value = neg_cond_entropy / n;
+    for pb in &predictive[..outcomes] {
+        value -= pb * pb.max(1e-300).ln();
+    }
+    (value / std::f64::consts::LN_2, predictive)
 }
 
 #[cfg(test)]

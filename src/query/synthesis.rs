@@ -1,5 +1,6 @@
-//! Active query synthesis (Sec. IV, eq. 11): maximise the volume removed over all 38 query
-//! variables (x⁰, u_R, u_H^A, u_H^B) by bounded L-BFGS with exact gradients.
+//! Active query synthesis (Sec. IV, eq. 11): maximise the acquisition (the paper's volume
+//! removal, or information gain) over all 38 query variables (x⁰, u_R, u_H^A, u_H^B) by
+//! bounded L-BFGS with exact gradients.
 
 use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars};
 use crate::optim::maximize_in_box;
@@ -115,35 +116,28 @@ impl QueryGenerator for ActiveSynthesis {
     /// up to [`RESCUE_STARTS`] starts from random variables (departure: the original code can
     /// return such a query).
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
-        let mut best: Option<(QueryVars<f64>, f64)> = None;
-        let consider = |vars: QueryVars<f64>, v: f64, best: &mut Option<(QueryVars<f64>, f64)>| {
-            if best.as_ref().is_none_or(|(_, b)| v > *b) {
-                *best = Some((vars, v));
-            }
-        };
-        for _ in 0..=self.cfg.restarts {
+        let start = initial_query(ctx, &self.cfg, rng);
+        let mut best = self.synthesize_from(ctx, &start);
+        for _ in 0..self.cfg.restarts {
             let start = initial_query(ctx, &self.cfg, rng);
             let (vars, v) = self.synthesize_from(ctx, &start);
-            consider(vars, v, &mut best);
-        }
-        let degenerate = |b: &Option<(QueryVars<f64>, f64)>| {
-            b.as_ref()
-                .is_none_or(|(vars, _)| crate::reward::norm(&vars.psi(ctx.world)) < DEGENERATE_PSI)
-        };
-        let mut rescues = 0;
-        while degenerate(&best) && rescues < RESCUE_STARTS {
-            rescues += 1;
-            let start = random_vars(ctx.bounds, rng);
-            let (vars, v) = self.synthesize_from(ctx, &start);
-            let fresh = crate::reward::norm(&vars.psi(ctx.world)) >= DEGENERATE_PSI;
-            if fresh || best.is_none() {
-                // A query that shows a difference beats any degenerate one.
-                best = None;
-                consider(vars, v, &mut best);
+            if v > best.1 {
+                best = (vars, v);
             }
         }
-        let (vars, v) = best.unwrap_or_else(|| (random_vars(ctx.bounds, rng), 0.0));
-        Query::new(ctx.world, &vars, v, self.name())
+        let shows_difference =
+            |vars: &QueryVars<f64>| crate::reward::norm(&vars.psi(ctx.world)) >= DEGENERATE_PSI;
+        if !shows_difference(&best.0) {
+            for _ in 0..RESCUE_STARTS {
+                let (vars, v) = self.synthesize_from(ctx, &random_vars(ctx.bounds, rng));
+                // A query that shows a difference beats any degenerate one.
+                if shows_difference(&vars) {
+                    best = (vars, v);
+                    break;
+                }
+            }
+        }
+        Query::new(ctx.world, &best.0, best.1, self.name())
     }
 }
 

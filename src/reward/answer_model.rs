@@ -121,6 +121,81 @@ impl AnswerModel {
         }
     }
 
+    /// Σ_t log P(A | y_t) over sign-folded strict answers (P(B | φ) = P(A | −φ)): the
+    /// sampler's inner loop, with the model's case chosen once per call. The same values as
+    /// [`AnswerModel::log_prob`] term by term.
+    #[inline]
+    pub fn sum_log_prob_strict(&self, ys: impl Iterator<Item = f64>, beta: f64, delta: f64) -> f64 {
+        match (self.rule, self.lapse > 0.0) {
+            // Eq. 14 as the original computes it: Σ min(0, β·I_t·φ_t·w).
+            (UpdateRule::Hinge, false) => ys.map(|y| (beta * y).min(0.0)).sum(),
+            (UpdateRule::Logistic, false) => ys.map(|y| log_logistic(beta * y - delta)).sum(),
+            (rule, true) => {
+                let (floor, keep) = (self.lapse / self.k(), 1.0 - self.lapse);
+                ys.map(|y| {
+                    let by = beta * y;
+                    let p = match rule {
+                        UpdateRule::Hinge if by < 0.0 => by.exp(),
+                        UpdateRule::Hinge => 1.0,
+                        UpdateRule::Logistic => logistic(by - delta),
+                    };
+                    (floor + keep * p).ln()
+                })
+                .sum()
+            }
+        }
+    }
+
+    /// Σ_t log P(about equal | y_t): 0 when ties are not modelled (the hinge, or δ = 0).
+    #[inline]
+    pub fn sum_log_prob_ties(&self, ys: impl Iterator<Item = f64>, beta: f64, delta: f64) -> f64 {
+        if self.rule == UpdateRule::Hinge || delta <= 0.0 {
+            return 0.0;
+        }
+        let c = (2.0 * delta).exp_m1();
+        if self.lapse > 0.0 {
+            let (floor, keep) = (self.lapse / self.k(), 1.0 - self.lapse);
+            ys.map(|y| {
+                let by = beta * y;
+                let p = c * logistic(by - delta) * logistic(-by - delta);
+                (floor + keep * p).ln()
+            })
+            .sum()
+        } else {
+            let log_c = c.ln();
+            ys.map(|y| {
+                let by = beta * y;
+                log_c + log_logistic(by - delta) + log_logistic(-by - delta)
+            })
+            .sum()
+        }
+    }
+
+    /// [`AnswerModel::prob_and_slope`] for A, B and "about equal" at once, sharing the two
+    /// logistic terms a tie is made of.
+    #[inline]
+    pub fn probs_and_slopes(&self, y: f64, beta: f64, delta: f64) -> [(f64, f64); 3] {
+        if self.rule != UpdateRule::Logistic || delta <= 0.0 {
+            return [Answer::A, Answer::B, Answer::Equal]
+                .map(|a| self.prob_and_slope(a, y, beta, delta));
+        }
+        let by = beta * y;
+        let a = logistic(by - delta);
+        let b = logistic(-by - delta);
+        let tie = (2.0 * delta).exp_m1() * a * b;
+        let raw = [
+            (a, beta * a * (1.0 - a)),
+            (b, -beta * b * (1.0 - b)),
+            (tie, beta * tie * (b - a)),
+        ];
+        if self.lapse > 0.0 {
+            let e = self.lapse;
+            raw.map(|(p, dp)| (e / self.k() + (1.0 - e) * p, (1.0 - e) * dp))
+        } else {
+            raw
+        }
+    }
+
     /// P(answer | y) and dP/dy, for the acquisition functions (the hinge's f for the hinge).
     #[inline]
     pub fn prob_and_slope(&self, answer: Answer, y: f64, beta: f64, delta: f64) -> (f64, f64) {
@@ -218,6 +293,37 @@ mod tests {
                         - m.prob_and_slope(a, y - h, beta, delta).0)
                         / (2.0 * h);
                     assert!((dp - fd).abs() < 1e-6, "{m:?} {a:?} {y}: {dp} vs {fd}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_batched_forms_match_the_per_answer_ones() {
+        let ys = [-0.7, -0.05, 0.0, 0.2, 1.1];
+        let mut all = models();
+        all.push(AnswerModel {
+            lapse: 0.1,
+            ..AnswerModel::PAPER
+        });
+        for m in all {
+            for (beta, delta) in [(3.0, m.delta.center()), (7.0, 0.4)] {
+                let strict: f64 = ys
+                    .iter()
+                    .map(|y| m.log_prob(Answer::A, *y, beta, delta))
+                    .sum();
+                let sum = m.sum_log_prob_strict(ys.iter().copied(), beta, delta);
+                assert!((sum - strict).abs() < 1e-12, "{m:?}: {sum} vs {strict}");
+                let ties: f64 = ys
+                    .iter()
+                    .map(|y| m.log_prob(Answer::Equal, *y, beta, delta))
+                    .sum();
+                let sum = m.sum_log_prob_ties(ys.iter().copied(), beta, delta);
+                assert!((sum - ties).abs() < 1e-12, "{m:?}: {sum} vs {ties}");
+                for y in ys {
+                    let each = [Answer::A, Answer::B, Answer::Equal]
+                        .map(|a| m.prob_and_slope(a, y, beta, delta));
+                    assert_eq!(m.probs_and_slopes(y, beta, delta), each, "{m:?} {y}");
                 }
             }
         }

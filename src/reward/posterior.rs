@@ -142,24 +142,8 @@ impl Posterior {
             return f64::NEG_INFINITY;
         }
         let m = self.model;
-        let strict: f64 = if m.rule == UpdateRule::Hinge && m.lapse == 0.0 {
-            // Eq. 14 as the original computes it: Σ min(0, β·I_t·φ_t·w).
-            self.strict
-                .iter()
-                .map(|a| (beta * dot(a, w)).min(0.0))
-                .sum()
-        } else {
-            self.strict
-                .iter()
-                .map(|a| m.log_prob(Answer::A, dot(a, w), beta, delta))
-                .sum()
-        };
-        let ties: f64 = self
-            .ties
-            .iter()
-            .map(|t| m.log_prob(Answer::Equal, dot(t, w), beta, delta))
-            .sum();
-        strict + ties
+        m.sum_log_prob_strict(self.strict.iter().map(|a| dot(a, w)), beta, delta)
+            + m.sum_log_prob_ties(self.ties.iter().map(|t| dot(t, w)), beta, delta)
     }
 }
 

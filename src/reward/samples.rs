@@ -49,6 +49,11 @@ impl Samples {
 
     /// Per-weight standard deviation.
     pub fn sd(&self) -> Weights {
+        self.mean_and_sd().1
+    }
+
+    /// E[w] and the per-weight standard deviation, from one mean.
+    pub fn mean_and_sd(&self) -> (Weights, Weights) {
         let m = self.mean();
         let n = self.w.len().max(2) as f64 - 1.0;
         let mut v = [0.0; W_DIM];
@@ -57,7 +62,7 @@ impl Samples {
                 v[i] += (w[i] - m[i]).powi(2);
             }
         }
-        v.map(|x| (x / n).sqrt())
+        (m, v.map(|x| (x / n).sqrt()))
     }
 
     /// The mean of the normalised samples w/‖w‖ (the direction the posterior points to).

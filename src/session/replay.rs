@@ -18,8 +18,6 @@ pub struct Rebuilt {
     pub likert: Vec<super::LikertRecord>,
     /// True if an `end` event closes the journal.
     pub ended: bool,
-    /// The phase the session was in last.
-    pub phase: String,
 }
 
 /// The checked config of a journal's header.
@@ -28,6 +26,17 @@ pub fn header_config(source: &str, header: &Header) -> Result<ValidConfig, Input
     cfg.oracle.seed = header.seed;
     cfg.validate(source, "")
         .map_err(|e| InputError::new(source, format!("header config: {e}")).at_line(1))
+}
+
+/// Every comparison a session's posterior holds: its reference, then its answers (what
+/// `drivepref run --prior` starts from).
+pub fn comparisons_of(header: &Header, rebuilt: &Rebuilt) -> Vec<Comparison> {
+    let mut all = reference_of(header);
+    all.extend(rebuilt.history.iter().map(|(q, answer)| Comparison {
+        psi: q.psi,
+        answer: *answer,
+    }));
+    all
 }
 
 /// The reference comparisons a session started from.
@@ -49,7 +58,6 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
         pending: None,
         likert: Vec::new(),
         ended: false,
-        phase: "elicitation".into(),
     };
     for (line, ev) in &journal.events {
         let err = |m: String| InputError::new(source, m).at_line(*line);
@@ -88,7 +96,7 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                 r.pending = None;
             }
             Event::Likert(l) => r.likert.push(l.clone()),
-            Event::Phase { phase } => r.phase = phase.clone(),
+            Event::Phase { .. } => {}
             Event::End { .. } => r.ended = true,
         }
     }

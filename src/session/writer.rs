@@ -1,16 +1,39 @@
 //! Appending events: each line is written, flushed and fsynced before the program goes on, so a
 //! crash loses at most the line being written.
 
-use super::{Event, Header};
+use super::{Event, Header, QueryRecord};
+use crate::elicit::Timing;
+use crate::query::Query;
 use serde::Serialize;
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Somewhere events go. The engine's faces write through this, so a session without a file
 /// (tests, experiments) uses [`NullLog`].
 pub trait SessionLog {
     fn record(&mut self, event: &Event) -> io::Result<()>;
+
+    /// Record that `query` is shown as query `index`, unless it is `already_shown`: the query
+    /// a resumed journal holds unanswered, which the engine regenerates identically. That one
+    /// is used up either way, so it is never recorded twice.
+    fn record_shown(
+        &mut self,
+        index: usize,
+        query: &Query,
+        timing: Timing,
+        already_shown: &mut Option<Query>,
+    ) -> io::Result<()> {
+        if already_shown.take().as_ref() == Some(query) {
+            return Ok(());
+        }
+        self.record(&Event::Query(QueryRecord {
+            index,
+            query: query.clone(),
+            sample_ms: timing.sample_ms,
+            generate_ms: timing.generate_ms,
+        }))
+    }
 }
 
 /// A log that keeps nothing.
@@ -25,13 +48,12 @@ impl SessionLog for NullLog {
 /// A JSON Lines journal file.
 pub struct JournalWriter {
     file: File,
-    path: PathBuf,
 }
 
 impl JournalWriter {
     /// Create a new journal (refusing to overwrite one) and write its header. The header is
-    /// written to a temporary file that is then renamed: the journal either does not exist or
-    /// starts with a whole header.
+    /// written to a temporary file that is then hard-linked into place: the journal either does
+    /// not exist or starts with a whole header.
     pub fn create(path: &Path, header: &Header) -> io::Result<Self> {
         let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
         if let Some(dir) = dir {
@@ -47,10 +69,7 @@ impl JournalWriter {
         tmp_name.push(format!(".{}.tmp", std::process::id()));
         let tmp = path.with_file_name(tmp_name);
         let file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-        let mut w = JournalWriter {
-            file,
-            path: path.to_path_buf(),
-        };
+        let mut w = JournalWriter { file };
         let written = w.append(header).and_then(|_| {
             // A hard link fails if `path` appeared meanwhile, unlike a rename.
             std::fs::hard_link(&tmp, path)
@@ -68,18 +87,11 @@ impl JournalWriter {
     /// Open an existing journal to append to (resume). `valid_len` is the byte length of its
     /// valid part: a torn last line beyond it is cut off first.
     pub fn reopen(path: &Path, valid_len: u64) -> io::Result<Self> {
-        let file = OpenOptions::new().write(true).open(path)?;
+        // Append mode writes at the end whatever the length, so cutting first is safe.
+        let file = OpenOptions::new().append(true).open(path)?;
         file.set_len(valid_len)?;
         file.sync_all()?;
-        let file = OpenOptions::new().append(true).open(path)?;
-        Ok(JournalWriter {
-            file,
-            path: path.to_path_buf(),
-        })
-    }
-
-    pub fn path(&self) -> &Path {
-        &self.path
+        Ok(JournalWriter { file })
     }
 
     fn append<T: Serialize>(&mut self, value: &T) -> io::Result<()> {

@@ -99,7 +99,7 @@ impl App {
             ratings: Vec::new(),
             summary: None,
             status: String::new(),
-            stop_below_bits: 0.05,
+            stop_below_bits: crate::config::TuiSection::default().stop_below_bits,
             quit: false,
         }
     }
@@ -165,11 +165,12 @@ impl App {
                 self.thinking = false;
                 self.ratings = vec![None; items.len()];
                 self.likert = items;
-                self.screen = if self.likert.is_empty() {
-                    Screen::Summary
+                if self.likert.is_empty() {
+                    self.summary = Some(self.summarize());
+                    self.screen = Screen::Summary;
                 } else {
-                    Screen::Likert(0)
-                };
+                    self.screen = Screen::Likert(0);
+                }
                 self.playback = Playback {
                     step: STEPS,
                     playing: false,
@@ -258,40 +259,36 @@ impl App {
             return Vec::new();
         }
         let answer = match code {
-            KeyCode::Char('a') | KeyCode::Char('A') => Some(Answer::A),
-            KeyCode::Char('b') | KeyCode::Char('B') => Some(Answer::B),
-            KeyCode::Char('=') => Some(Answer::Equal),
-            KeyCode::Char('s') => Some(Answer::Skip),
+            KeyCode::Char('a') | KeyCode::Char('A') => Answer::A,
+            KeyCode::Char('b') | KeyCode::Char('B') => Answer::B,
+            KeyCode::Char('=') => Answer::Equal,
+            KeyCode::Char('s') => Answer::Skip,
             KeyCode::Char('f') => {
-                if self.query.as_ref().is_some_and(|q| q.index > 1) {
-                    self.thinking = true;
-                    self.status.clear();
-                    return vec![Request::StopAsking];
-                }
-                self.status = "answer at least one query first".into();
-                return Vec::new();
+                return self.once_answered(Request::StopAsking, "answer at least one query first");
             }
-            KeyCode::Char('u') => {
-                if self.query.as_ref().is_some_and(|q| q.index > 1) {
-                    self.thinking = true;
-                    self.status.clear();
-                    return vec![Request::Undo];
-                }
-                self.status = "nothing to undo".into();
-                return Vec::new();
-            }
-            _ => None,
+            KeyCode::Char('u') => return self.once_answered(Request::Undo, "nothing to undo"),
+            _ => return Vec::new(),
         };
-        match answer {
-            Some(answer) => {
-                self.thinking = true;
-                self.status.clear();
-                vec![Request::Answer {
-                    answer,
-                    response_ms: 0.0,
-                }]
-            }
-            None => Vec::new(),
+        self.ask(Request::Answer {
+            answer,
+            response_ms: 0.0,
+        })
+    }
+
+    /// Send `request` to the engine and wait for its reply.
+    fn ask(&mut self, request: Request) -> Vec<Request> {
+        self.thinking = true;
+        self.status.clear();
+        vec![request]
+    }
+
+    /// `request` if a query has been answered in this session, else the status `otherwise`.
+    fn once_answered(&mut self, request: Request, otherwise: &str) -> Vec<Request> {
+        if self.query.as_ref().is_some_and(|q| q.index > 1) {
+            self.ask(request)
+        } else {
+            self.status = otherwise.into();
+            Vec::new()
         }
     }
 

@@ -1,8 +1,8 @@
 //! The interactive terminal face: A/B queries as lane plots, a live posterior, the Likert phase.
 //!
 //! `app` is the model and its update, `view` draws it (and cannot change it), `lane_plot` is the
-//! plot widget, `worker` runs the engine on its own thread so the screen stays live. This is the
-//! only module that knows a terminal exists.
+//! plot widget, `worker` runs the engine on its own thread so the screen stays live. Nothing
+//! below it knows a terminal exists (the binary only checks that there is one before starting).
 
 pub mod app;
 pub mod lane_plot;

@@ -51,12 +51,12 @@ impl ReplayView {
                     ..
                 } => {
                     if let Some(q) = shown.take() {
-                        let s = q.scenario();
+                        let t = q.trajectories(world);
                         steps.push(ReplayStep {
                             index: *index,
-                            other: s.other_trajectory(world),
-                            a: s.human_trajectory(world, &q.controls_a()),
-                            b: s.human_trajectory(world, &q.controls_b()),
+                            other: t.other,
+                            a: t.a,
+                            b: t.b,
                             psi: q.psi,
                             answer: *answer,
                             mean_after: *posterior_mean,

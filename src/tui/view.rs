@@ -61,7 +61,7 @@ pub fn draw(app: &App, frame: &mut Frame) {
     }
     frame.render_widget(Paragraph::new(footer_line(app)), footer);
     match app.overlay {
-        Overlay::Help => draw_help(app, frame, area),
+        Overlay::Help => draw_help(frame, area),
         Overlay::ConfirmQuit => draw_confirm(app, frame, area),
         Overlay::None => {}
     }
@@ -328,7 +328,14 @@ fn draw_summary(app: &App, frame: &mut Frame, area: Rect) {
     let b = block("how you rated the learned reward");
     let inner = b.inner(area);
     frame.render_widget(b, area);
-    let summary = app.summary.clone().unwrap_or_else(|| app.summarize());
+    let computed;
+    let summary = match &app.summary {
+        Some(s) => s,
+        None => {
+            computed = app.summarize();
+            &computed
+        }
+    };
     let bar_w = usize::from(inner.width.saturating_sub(40)).clamp(7, 49);
     let mut lines = vec![Line::raw("Mean rating (1-7) per condition:"), Line::raw("")];
     for (c, mean, n) in &summary.means {
@@ -395,7 +402,7 @@ pub const HELP: [(&str, &str); 13] = [
     ("y / n", "confirm / cancel quitting"),
 ];
 
-fn draw_help(_app: &App, frame: &mut Frame, area: Rect) {
+fn draw_help(frame: &mut Frame, area: Rect) {
     let r = centered(area, 60, HELP.len() as u16 + 7);
     frame.render_widget(Clear, r);
     let mut lines = vec![

@@ -5,7 +5,7 @@ use crate::elicit::Elicitation;
 use crate::likert::{LikertItem, build_items};
 use crate::query::Query;
 use crate::reward::{Answer, Weights};
-use crate::session::{Event, LikertRecord, QueryRecord, SessionLog};
+use crate::session::{Event, LikertRecord, SessionLog};
 use crate::world::Trajectory;
 use crate::world::scenario::NamedScenario;
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -97,9 +97,7 @@ impl EngineTask {
     }
 
     fn record(&mut self, e: &Event) -> Result<(), Reply> {
-        self.log
-            .record(e)
-            .map_err(|err| Reply::Failed(format!("cannot write the session journal: {err}")))
+        self.log.record(e).map_err(journal_failed)
     }
 
     /// The next query, or the Likert items once every answer is in.
@@ -108,7 +106,7 @@ impl EngineTask {
             self.record(&Event::Phase {
                 phase: "likert".into(),
             })?;
-            let cfg = self.engine.config().clone();
+            let cfg = self.engine.config();
             let learned = self.engine.samples().mean();
             self.likert = build_items(
                 &cfg.world,
@@ -121,26 +119,19 @@ impl EngineTask {
             return Ok(Reply::Likert(self.likert.clone()));
         }
         let index = self.engine.answers() + 1;
-        let mean = self.engine.samples().mean();
-        let sd = self.engine.samples().sd();
+        let (mean, sd) = self.engine.samples().mean_and_sd();
         let query = self.engine.next_query().clone();
         let timing = self.engine.timing();
-        if self.already_shown.take().as_ref() != Some(&query) {
-            self.record(&Event::Query(QueryRecord {
-                index,
-                query: query.clone(),
-                sample_ms: timing.sample_ms,
-                generate_ms: timing.generate_ms,
-            }))?;
-        }
-        let information_bits = self.engine.expected_information(&query);
-        let world = &self.engine.config().world;
-        let scenario = query.scenario();
+        self.log
+            .record_shown(index, &query, timing, &mut self.already_shown)
+            .map_err(journal_failed)?;
+        let information_bits = self.engine.expect(&query).information_bits;
+        let shown = query.trajectories(&self.engine.config().world);
         Ok(Reply::Query(Box::new(QueryView {
             index,
-            other: scenario.other_trajectory(world),
-            a: scenario.human_trajectory(world, &query.controls_a()),
-            b: scenario.human_trajectory(world, &query.controls_b()),
+            other: shown.other,
+            a: shown.a,
+            b: shown.b,
             query,
             mean,
             sd,
@@ -162,7 +153,7 @@ impl EngineTask {
                 let probability = self
                     .engine
                     .pending()
-                    .map(|q| self.engine.answer_probability(q, answer));
+                    .map(|q| self.engine.expect(q).probability(answer));
                 self.engine.answer(answer);
                 let mean = self.engine.samples().mean();
                 self.record(&Event::Answer {
@@ -217,6 +208,10 @@ impl EngineTask {
         };
         result.unwrap_or_else(|e| e)
     }
+}
+
+fn journal_failed(err: std::io::Error) -> Reply {
+    Reply::Failed(format!("cannot write the session journal: {err}"))
 }
 
 /// An [`EngineTask`] on its own thread.
