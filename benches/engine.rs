@@ -4,10 +4,10 @@
 //! with `cargo bench`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use drivepref::config::PAPER_W_TRUE;
+use drivepref::config::default_w_true;
 use drivepref::elicit::{Elicitation, EngineConfig};
 use drivepref::oracle;
-use drivepref::plan::plan;
+use drivepref::plan::{plan, plan_robust};
 use drivepref::query::{ActiveSynthesis, Context, QueryGenerator, random_vars};
 use drivepref::reward::{AdaptiveMetropolis, Posterior};
 use drivepref::rng::{Purpose, Stream};
@@ -29,9 +29,10 @@ fn posterior_after(cfg: &EngineConfig, n: usize) -> Posterior {
     let _ = oracle::run(
         &mut e,
         &Teacher::Ideal,
-        &PAPER_W_TRUE,
+        &default_w_true(cfg.world.model),
         n,
         &mut drivepref::session::NullLog,
+        None,
         None,
         |_, _| std::ops::ControlFlow::Continue(()),
     );
@@ -43,6 +44,7 @@ fn benches(c: &mut Criterion) {
         engine_benches(c, name, &cfg);
     }
     planner(c, &EngineConfig::default());
+    planner(c, &EngineConfig::paper());
 }
 
 fn engine_benches(c: &mut Criterion, name: &str, cfg: &EngineConfig) {
@@ -113,18 +115,38 @@ fn planner(c: &mut Criterion, cfg: &EngineConfig) {
         other_controls: v.other_controls(),
     };
     let start = v.controls_a();
-    c.bench_function("planner (10 controls, one w)", |b| {
-        b.iter(|| {
-            black_box(plan(
-                &cfg.world,
-                &cfg.bounds,
-                &scenario,
-                &PAPER_W_TRUE,
-                &start,
-                &cfg.synthesis.planner,
-            ))
-        })
-    });
+    let w = default_w_true(cfg.world.model);
+    let world = cfg.world.model.name();
+    c.bench_function(
+        &format!("{world}/planner (10 controls, one w, one start)"),
+        |b| {
+            b.iter(|| {
+                black_box(plan(
+                    &cfg.world,
+                    &cfg.bounds,
+                    &scenario,
+                    &w,
+                    &start,
+                    &cfg.synthesis.planner,
+                ))
+            })
+        },
+    );
+    c.bench_function(
+        &format!("{world}/robust planner (10 controls, one w)"),
+        |b| {
+            b.iter(|| {
+                black_box(plan_robust(
+                    &cfg.world,
+                    &cfg.bounds,
+                    &scenario,
+                    &w,
+                    Some(&start),
+                    &cfg.synthesis.planner,
+                ))
+            })
+        },
+    );
 }
 
 criterion_group! {
@@ -141,12 +163,14 @@ fn tui_latency(c: &mut Criterion) {
     use drivepref::reward::Answer;
     use drivepref::tui::worker::{EngineTask, Request};
     let mut e = Elicitation::new(EngineConfig::default());
+    let w_true = default_w_true(e.config().world.model);
     let _ = oracle::run(
         &mut e,
         &Teacher::Ideal,
-        &PAPER_W_TRUE,
+        &w_true,
         10,
         &mut drivepref::session::NullLog,
+        None,
         None,
         |_, _| std::ops::ControlFlow::Continue(()),
     );

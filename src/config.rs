@@ -7,19 +7,33 @@ use crate::optim;
 use crate::query::{Acquisition, Method, SynthesisConfig};
 use crate::reward::{AnswerModel, Param, SamplerConfig, UpdateRule, Weights, norm};
 use crate::teacher::Teacher;
-use crate::world::{Bounds, Dynamics, Road, World};
+use crate::world::{Dynamics, Road, World, WorldModel};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The original code's w_true (auto.py `W`) in the paper's order: road boundary, lanes, speed,
-/// heading, collision.
+/// heading, collision (the paper world's five; the sixth entry is the padding 0).
 pub const PAPER_W_TRUE: Weights = [
     -0.09797175,
     0.16396617,
     -0.11460562,
     0.87186561,
     -0.43615655,
+    0.0,
 ];
+
+/// The road world's default w_true: a driver who stays on the road and in a lane centre, drives
+/// along the road at a moderate speed a little above 0.5, and keeps clear of the other car
+/// (road boundary, lanes, speed, heading, collision, speed deviation; normalised when checked).
+pub const ROAD_W_TRUE: Weights = [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4];
+
+/// The default w_true of a world, as written in config.toml.
+pub fn default_w_true(model: WorldModel) -> Weights {
+    match model {
+        WorldModel::Paper => PAPER_W_TRUE,
+        WorldModel::Road => ROAD_W_TRUE,
+    }
+}
 
 /// The whole configuration as written in a file (unchecked).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -35,6 +49,10 @@ pub struct Config {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WorldSection {
+    /// `road` (drivepref's default) or `paper` (the original world, exactly). A journal of
+    /// format 1 (before the road world) has no `model` key: it is the paper's
+    /// ([`Config::upgrade_from_format`]).
+    pub model: String,
     pub dt: f64,
     pub friction: f64,
 }
@@ -43,6 +61,7 @@ impl Default for WorldSection {
     fn default() -> Self {
         let d = Dynamics::default();
         WorldSection {
+            model: WorldModel::Road.name().into(),
             dt: d.dt,
             friction: d.friction,
         }
@@ -99,6 +118,9 @@ pub struct SynthesisSection {
     pub tol_cost: f64,
     pub planner_max_iters: u64,
     pub candidates: usize,
+    /// Robust multi-start planning of synthesis starts (absent, i.e. false, in format-1
+    /// journals).
+    pub robust_starts: bool,
 }
 
 impl Default for SynthesisSection {
@@ -113,6 +135,7 @@ impl Default for SynthesisSection {
             tol_cost: s.optimizer.tol_cost,
             planner_max_iters: s.planner.max_iters,
             candidates: s.candidates,
+            robust_starts: true,
         }
     }
 }
@@ -132,7 +155,7 @@ impl Default for OracleSection {
         OracleSection {
             method: Method::Active.name().into(),
             teacher: "ideal".into(),
-            w_true: PAPER_W_TRUE.to_vec(),
+            w_true: crate::reward::wire::shown(&default_w_true(WorldModel::Road)).to_vec(),
             queries: 200,
             seed: 1,
         }
@@ -202,31 +225,33 @@ pub struct ValidConfig {
     pub raw: Config,
 }
 
-/// Parse `--w-true`-style text: five comma-separated numbers, not all zero; normalised.
+/// Parse `--w-true`-style text: 5 (paper world) or 6 (road world) comma-separated numbers, not
+/// all zero; normalised. The count is checked against the world when the config is validated.
 pub fn parse_weights(s: &str) -> Result<Weights, String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 5 {
+    if !(5..=6).contains(&parts.len()) {
         return Err(format!(
-            "expected 5 comma-separated numbers (road boundary, lanes, speed, heading, collision), got {}",
+            "expected 6 comma-separated numbers (road boundary, lanes, speed, heading, collision, \
+             speed deviation; 5 without the last in the paper world), got {}",
             parts.len()
         ));
     }
-    let mut w = [0.0; 5];
-    for (slot, p) in w.iter_mut().zip(&parts) {
-        *slot = p
-            .parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("`{p}` is not a number"))?;
+    let mut w = Vec::with_capacity(parts.len());
+    for p in &parts {
+        w.push(
+            p.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("`{p}` is not a number"))?,
+        );
     }
     normalized(&w)
 }
 
-/// Exactly five finite weights, not all zero, scaled to unit norm.
+/// Five or six finite weights, not all zero, scaled to unit norm.
 pub fn normalized(w: &[f64]) -> Result<Weights, String> {
-    let arr: Weights = w
-        .try_into()
-        .map_err(|_| format!("needs exactly 5 weights, got {}", w.len()))?;
+    let arr: Weights = crate::reward::wire::from_slice(w)
+        .map_err(|_| format!("needs 6 weights (5 in the paper world), got {}", w.len()))?;
     if arr.iter().any(|x| !x.is_finite()) {
         return Err("weights must be finite numbers".into());
     }
@@ -266,14 +291,23 @@ impl Config {
     /// Set the learner's settings (answer model, acquisition, sampler) to those of a preset;
     /// everything else (world, oracle, TUI, synthesis limits) stays. Err names the presets.
     pub fn apply_preset(&mut self, name: &str) -> Result<(), String> {
-        // The learner's settings a preset fixes: the answer model, the sampler, the acquisition.
-        let (posterior, acquisition) = match name {
-            // The paper's exact method (Sec. IV–VI, and the original code's sampler settings).
-            "paper" => (PosteriorSection::paper(), Acquisition::Volume.name().into()),
-            // drivepref's defaults: the best combination measured (README).
+        // The learner's settings a preset fixes: the world, the answer model, the sampler, the
+        // acquisition and the planning of synthesis starts.
+        let (model, posterior, acquisition, robust) = match name {
+            // The paper's exact method and world (Sec. IV–VI, and the original code's sampler
+            // settings and single-start planning).
+            "paper" => (
+                WorldModel::Paper,
+                PosteriorSection::paper(),
+                Acquisition::Volume.name().into(),
+                false,
+            ),
+            // drivepref's defaults: the road world and the best combination measured (README).
             "default" => (
+                WorldModel::Road,
                 PosteriorSection::default(),
                 SynthesisSection::default().acquisition,
+                true,
             ),
             _ => {
                 return Err(format!(
@@ -282,9 +316,25 @@ impl Config {
                 ));
             }
         };
+        if self.world.model != model.name() {
+            // w_true has one weight per feature of the world: the new world's default.
+            self.oracle.w_true = crate::reward::wire::shown(&default_w_true(model)).to_vec();
+            self.world.model = model.name().into();
+        }
         self.posterior = posterior;
         self.synthesis.acquisition = acquisition;
+        self.synthesis.robust_starts = robust;
         Ok(())
+    }
+
+    /// A journal header's config as the program that wrote it meant it: format 1 predates the
+    /// road world and the robust planner (its config has neither key; it ran the paper's world
+    /// with single-start planning).
+    pub fn upgrade_from_format(&mut self, format: u32) {
+        if format < 2 {
+            self.world.model = WorldModel::Paper.name().into();
+            self.synthesis.robust_starts = false;
+        }
     }
 
     /// Read and parse a config file (not yet checked).
@@ -328,6 +378,13 @@ impl Config {
             }
         };
         let w = &self.world;
+        let world_model = WorldModel::parse(&w.model).ok_or_else(|| {
+            err(
+                "world",
+                "model",
+                format!("unknown world model `{}`: expected road or paper", w.model),
+            )
+        })?;
         positive("world", "dt", w.dt)?;
         non_negative("world", "friction", w.friction)?;
         let p = &self.posterior;
@@ -430,6 +487,27 @@ impl Config {
         })?;
         let teacher = Teacher::parse(&o.teacher).map_err(|m| err("oracle", "teacher", m))?;
         let w_true = normalized(&o.w_true).map_err(|m| err("oracle", "w_true", m))?;
+        let world = World {
+            model: world_model,
+            dynamics: Dynamics {
+                dt: w.dt,
+                friction: w.friction,
+            },
+            road: Road::default(),
+        };
+        let d = world.feature_count();
+        if o.w_true.len() != d {
+            return Err(err(
+                "oracle",
+                "w_true",
+                format!(
+                    "needs {d} weights for world.model = \"{}\" ({}), got {}",
+                    world_model.name(),
+                    world.feature_names().join(", "),
+                    o.w_true.len()
+                ),
+            ));
+        }
         at_least_one("oracle", "queries", o.queries as u64)?;
         let t = &self.tui;
         at_least_one("tui", "queries", t.queries as u64)?;
@@ -449,14 +527,8 @@ impl Config {
         };
         Ok(ValidConfig {
             engine: EngineConfig {
-                world: World {
-                    dynamics: Dynamics {
-                        dt: w.dt,
-                        friction: w.friction,
-                    },
-                    road: Road::default(),
-                },
-                bounds: Bounds::default(),
+                bounds: world.bounds(),
+                world,
                 model,
                 sampler: SamplerConfig {
                     samples: p.samples,
@@ -474,6 +546,7 @@ impl Config {
                         ..optimizer
                     },
                     candidates: s.candidates,
+                    robust_starts: s.robust_starts,
                 },
                 method,
                 space: crate::query::QuerySpace::Trajectories,
@@ -566,8 +639,11 @@ mod tests {
     #[test]
     fn weights_parse_and_normalise() {
         let w = parse_weights("0, 0, 0, 2, 0").expect("ok");
-        assert_eq!(w, [0.0, 0.0, 0.0, 1.0, 0.0]);
+        assert_eq!(w, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        let w = parse_weights("0, 0, 0, 0, 0, -3").expect("ok");
+        assert_eq!(w, [0.0, 0.0, 0.0, 0.0, 0.0, -1.0]);
         assert!(parse_weights("1,2,3").is_err());
+        assert!(parse_weights("1,2,3,4,5,6,7").is_err());
         assert!(parse_weights("1,2,3,x,5").is_err());
         assert!(parse_weights("0,0,0,0,0").is_err());
         assert!((norm(&PAPER_W_TRUE) - 1.0).abs() < 1e-6);

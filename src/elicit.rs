@@ -154,7 +154,7 @@ impl Elicitation {
         );
         Elicitation {
             sampler: AdaptiveMetropolis::new(config.sampler),
-            posterior: Posterior::prior(config.model),
+            posterior: Posterior::prior(config.model, config.world.feature_count()),
             config,
             generator,
             samples: Samples {

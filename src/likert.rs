@@ -2,11 +2,11 @@
 //! trajectory optimal for the learned w* = E[w] and for two perturbations, rated 1–7 blind.
 
 use crate::optim;
-use crate::plan::plan;
+use crate::plan::plan_robust;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
 use crate::world::scenario::NamedScenario;
-use crate::world::{Bounds, HORIZON, Trajectory, World};
+use crate::world::{Bounds, Trajectory, World};
 
 /// The three conditions of the study.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -56,7 +56,8 @@ pub const VISIBLE_DISTANCE: f64 = 0.03;
 /// Perturbations tried per scenario before taking the most different one.
 pub const MAX_DRAWS: usize = 30;
 
-/// The trajectory optimal for `w` in `scenario` (planned from zero controls).
+/// The trajectory optimal for `w` in `scenario`, by the robust planner (many starts, the best
+/// kept): a learned reward is only as good as the trajectory it produces.
 pub fn optimal_trajectory(
     world: &World,
     bounds: &Bounds,
@@ -64,14 +65,7 @@ pub fn optimal_trajectory(
     w: &Weights,
     settings: &optim::Settings,
 ) -> Trajectory {
-    let u = plan(
-        world,
-        bounds,
-        &scenario.scenario,
-        w,
-        &[[0.0, 0.0]; HORIZON],
-        settings,
-    );
+    let u = plan_robust(world, bounds, &scenario.scenario, w, None, settings);
     scenario.scenario.human_trajectory(world, &u)
 }
 
@@ -88,6 +82,7 @@ pub fn build_items(
 ) -> Vec<LikertItem> {
     let mut rng = Stream::new(seed, Purpose::Likert, 0);
     let scale = norm(learned).max(1e-6);
+    let dim = world.feature_count();
     let mut items = Vec::new();
     for sc in scenarios {
         let other = sc.scenario.other_trajectory(world);
@@ -103,7 +98,13 @@ pub fn build_items(
             let mut best: Option<(f64, Weights, Trajectory)> = None;
             let sd = cond.noise_scale() * scale;
             for _ in 0..MAX_DRAWS {
-                let w: Weights = std::array::from_fn(|i| learned[i] + sd * rng.normal());
+                let w: Weights = std::array::from_fn(|i| {
+                    if i < dim {
+                        learned[i] + sd * rng.normal()
+                    } else {
+                        0.0
+                    }
+                });
                 let t = optimal_trajectory(world, bounds, sc, &w, settings);
                 let d = t.max_distance(&base);
                 if best.as_ref().is_none_or(|(bd, _, _)| d > *bd) {

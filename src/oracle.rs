@@ -2,6 +2,7 @@
 
 use crate::elicit::Elicitation;
 use crate::query::Query;
+use crate::relative::{RelativeReference, RelativeReward};
 use crate::reward::{Answer, Weights};
 use crate::rng::{Purpose, Stream};
 use crate::session::{Event, SessionLog};
@@ -20,6 +21,7 @@ pub struct StepReport {
     pub m: f64,
     pub answer: Answer,
     /// ψ of the query (clipped).
+    #[serde(with = "crate::reward::wire")]
     pub psi: Weights,
     /// Milliseconds for this query: posterior sampling plus generation.
     pub ms: f64,
@@ -29,6 +31,27 @@ pub struct StepReport {
     pub information_bits: f64,
     /// The posterior predictive probability of the answer given, before it was added.
     pub answer_probability: f64,
+    /// Relative reward of the posterior mean after this answer, every
+    /// [`RELATIVE_EVERY`] queries and at the last (when the run measures it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relative_reward: Option<RelativeReward>,
+}
+
+/// Relative reward is measured after every this many answers, and after the last.
+pub const RELATIVE_EVERY: usize = 10;
+
+/// When a run measures relative reward: every [`RELATIVE_EVERY`] answers, after the last, and
+/// after each answer count in `also_at` (an experiment's checkpoints).
+#[derive(Clone, Copy, Debug)]
+pub struct RelativeSchedule<'a> {
+    pub reference: &'a RelativeReference,
+    pub also_at: &'a [usize],
+}
+
+impl RelativeSchedule<'_> {
+    fn due(&self, answers: usize, last: usize) -> bool {
+        answers.is_multiple_of(RELATIVE_EVERY) || answers == last || self.also_at.contains(&answers)
+    }
 }
 
 /// The figures of a whole run.
@@ -38,6 +61,11 @@ pub struct Summary {
     pub queries: usize,
     /// m after the last answer.
     pub m: f64,
+    /// Mean and minimum over the scenarios of the relative reward after the last answer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relative_reward: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relative_reward_min: Option<f64>,
     pub median_ms: f64,
     pub p95_ms: f64,
 }
@@ -48,7 +76,9 @@ pub struct Summary {
 ///
 /// `on_step` may return `ControlFlow::Break` to stop early (Ctrl-C in an experiment); the run
 /// then ends without an `end` event, as an interrupted session does, and the summary covers the
-/// answers given.
+/// answers given. With `relative`, the relative reward of the posterior mean is measured every
+/// [`RELATIVE_EVERY`] answers and after the last.
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     engine: &mut Elicitation,
     teacher: &Teacher,
@@ -56,9 +86,11 @@ pub fn run(
     queries: usize,
     log: &mut dyn SessionLog,
     already_shown: Option<&Query>,
+    relative: Option<RelativeSchedule<'_>>,
     mut on_step: impl FnMut(&StepReport, &Elicitation) -> ControlFlow<()>,
 ) -> io::Result<Summary> {
     let mut times = Vec::with_capacity(queries);
+    let mut last_relative: Option<RelativeReward> = None;
     let seed = engine.config().seed;
     let mut already_shown = already_shown.cloned();
     while engine.answers() < queries {
@@ -82,6 +114,13 @@ pub fn run(
             probability: Some(answer_probability),
         })?;
         times.push(timing.total_ms());
+        let n = k + 1;
+        let relative_reward = relative
+            .filter(|r| r.due(n, queries))
+            .map(|r| r.reference.score(&engine.samples().mean()));
+        if relative_reward.is_some() {
+            last_relative.clone_from(&relative_reward);
+        }
         let report = StepReport {
             query: k + 1,
             m,
@@ -91,22 +130,34 @@ pub fn run(
             objective: query.objective,
             information_bits,
             answer_probability,
+            relative_reward,
         };
         if on_step(&report, engine).is_break() {
-            return Ok(summarize(engine, w_true, &times));
+            return Ok(summarize(engine, w_true, &times, last_relative));
         }
     }
     log.record(&Event::End {
         answers: engine.answers(),
     })?;
-    Ok(summarize(engine, w_true, &times))
+    if last_relative.is_none() {
+        // A resumed run that had nothing left to ask: measure the posterior as it stands.
+        last_relative = relative.map(|r| r.reference.score(&engine.samples().mean()));
+    }
+    Ok(summarize(engine, w_true, &times, last_relative))
 }
 
-fn summarize(engine: &Elicitation, w_true: &Weights, times: &[f64]) -> Summary {
+fn summarize(
+    engine: &Elicitation,
+    w_true: &Weights,
+    times: &[f64],
+    relative: Option<RelativeReward>,
+) -> Summary {
     Summary {
         method: engine.config().method.name().to_string(),
         queries: engine.answers(),
         m: engine.alignment(w_true),
+        relative_reward: relative.as_ref().map(|r| r.mean),
+        relative_reward_min: relative.as_ref().map(|r| r.min),
         median_ms: median(times),
         p95_ms: quantile(times, 0.95),
     }

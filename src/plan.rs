@@ -1,8 +1,12 @@
-//! The planner: the human controls that maximise w·Φ in a given scenario (used by the non-active
-//! baseline, by the start of active synthesis, and by the Likert phase).
+//! The planner: the human controls that maximise w·Φ in a given scenario. [`plan`] runs L-BFGS
+//! from one start (the original's procedure, kept where the paper's method depends on it: the
+//! start of active synthesis and the non-active baseline under `--preset paper`); [`plan_robust`]
+//! runs it from many and keeps the best, and is used wherever a trajectory is planned *for* a
+//! given w (the Likert phase, exports, relative reward, and the defaults' synthesis starts).
 
 use crate::optim::{self, maximize_in_box};
 use crate::reward::Weights;
+use crate::rng::{Purpose, Stream};
 use crate::world::features::reward;
 use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Scenario, World, lift, value};
 use nalgebra::{Const, U1};
@@ -20,7 +24,6 @@ pub fn reward_and_gradient(
     controls: &[f64],
 ) -> (f64, Vec<f64>) {
     let other = world
-        .dynamics
         .rollout(&scenario.other_start, &scenario.other_controls)
         .map(|s| s.map(lift::<D>));
     let start = scenario.human_start.map(lift::<D>);
@@ -45,16 +48,44 @@ pub fn reward_of(
     w: &Weights,
     u: &[Control<f64>; HORIZON],
 ) -> f64 {
-    let other = world
-        .dynamics
-        .rollout(&scenario.other_start, &scenario.other_controls);
+    let other = world.rollout(&scenario.other_start, &scenario.other_controls);
     reward(
         w,
         &world.trajectory_features(&scenario.human_start, u, &other),
     )
 }
 
-/// The controls maximising w·Φ in `scenario`, by bounded L-BFGS from `start`.
+fn flat(u: &[Control<f64>; HORIZON]) -> Vec<f64> {
+    u.iter().flatten().copied().collect()
+}
+
+fn unflat(x: &[f64]) -> [Control<f64>; HORIZON] {
+    std::array::from_fn(|t| [x[2 * t], x[2 * t + 1]])
+}
+
+fn control_box(bounds: &Bounds) -> (Vec<f64>, Vec<f64>) {
+    (
+        (0..N).map(|i| bounds.control_lo[i % CONTROL_DIM]).collect(),
+        (0..N).map(|i| bounds.control_hi[i % CONTROL_DIM]).collect(),
+    )
+}
+
+/// The controls maximising w·Φ in `scenario`, by bounded L-BFGS from `start`, and their reward.
+fn plan_from(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    start: &[Control<f64>; HORIZON],
+    settings: &optim::Settings,
+) -> ([Control<f64>; HORIZON], f64) {
+    let (lo, hi) = control_box(bounds);
+    let f = |u: &[f64]| reward_and_gradient(world, scenario, w, u);
+    let best = maximize_in_box(&f, &flat(start), &lo, &hi, settings);
+    (unflat(&best.x), best.value)
+}
+
+/// The controls maximising w·Φ in `scenario`, by bounded L-BFGS from `start` (one start).
 pub fn plan(
     world: &World,
     bounds: &Bounds,
@@ -63,12 +94,94 @@ pub fn plan(
     start: &[Control<f64>; HORIZON],
     settings: &optim::Settings,
 ) -> [Control<f64>; HORIZON] {
-    let lo: Vec<f64> = (0..N).map(|i| bounds.control_lo[i % CONTROL_DIM]).collect();
-    let hi: Vec<f64> = (0..N).map(|i| bounds.control_hi[i % CONTROL_DIM]).collect();
-    let x0: Vec<f64> = start.iter().flatten().copied().collect();
-    let f = |u: &[f64]| reward_and_gradient(world, scenario, w, u);
-    let best = maximize_in_box(&f, &x0, &lo, &hi, settings);
-    std::array::from_fn(|t| [best.x[2 * t], best.x[2 * t + 1]])
+    plan_from(world, bounds, scenario, w, start, settings).0
+}
+
+/// Steering shapes of the robust planner's manoeuvre starts, as fractions of the steering bound:
+/// straight, a gentle and a sharp lane change either way, and a swerve-and-hold either way.
+/// Fractions stay below 1: a start on a bound is a stationary point of the box's change of
+/// variables ([`crate::optim`]), which L-BFGS could not leave.
+const STEER_SHAPES: [[f64; HORIZON]; 7] = [
+    [0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.45, 0.45, -0.45, -0.45, 0.0],
+    [-0.45, -0.45, 0.45, 0.45, 0.0],
+    [0.9, 0.9, -0.9, -0.9, 0.0],
+    [-0.9, -0.9, 0.9, 0.9, 0.0],
+    [0.9, 0.0, 0.0, -0.9, 0.0],
+    [-0.9, 0.0, 0.0, 0.9, 0.0],
+];
+/// Acceleration levels of the manoeuvre starts, as fractions of the acceleration bounds.
+const ACCEL_LEVELS: [f64; 3] = [-0.9, 0.0, 0.9];
+/// Uniformly random starts added to the manoeuvres (a fixed stream: plans are deterministic).
+pub const RANDOM_STARTS: usize = 48;
+/// L-BFGS iterations of the screening run from every start.
+pub const SCREEN_ITERS: u64 = 20;
+/// Starts polished to full convergence after screening.
+pub const POLISHED: usize = 8;
+/// Iteration cap of the polishing runs (at least; the planner setting if larger).
+pub const POLISH_ITERS: u64 = 200;
+
+/// The robust planner's starts: zero controls, `hint` (e.g. the last solution), the manoeuvre
+/// grid [`STEER_SHAPES`] × [`ACCEL_LEVELS`], and [`RANDOM_STARTS`] fixed random ones.
+pub fn robust_starts(
+    bounds: &Bounds,
+    hint: Option<&[Control<f64>; HORIZON]>,
+) -> Vec<[Control<f64>; HORIZON]> {
+    let mut starts = vec![[[0.0, 0.0]; HORIZON]];
+    starts.extend(hint.copied());
+    let scale = |frac: f64, c: usize| {
+        if frac >= 0.0 {
+            frac * bounds.control_hi[c]
+        } else {
+            -frac * bounds.control_lo[c]
+        }
+    };
+    for shape in &STEER_SHAPES {
+        for a in ACCEL_LEVELS {
+            starts.push(std::array::from_fn(|t| [scale(shape[t], 0), scale(a, 1)]));
+        }
+    }
+    let mut rng = Stream::new(0, Purpose::Planner, 0);
+    for _ in 0..RANDOM_STARTS {
+        starts.push(std::array::from_fn(|_| {
+            std::array::from_fn(|c| rng.uniform_in(bounds.control_lo[c], bounds.control_hi[c]))
+        }));
+    }
+    starts
+}
+
+/// The best controls for w in `scenario` over many starts ([`robust_starts`]): every start is
+/// screened by [`SCREEN_ITERS`] L-BFGS iterations, the best [`POLISHED`] are run to `settings`'
+/// limit, and the best result is kept. Deterministic.
+pub fn plan_robust(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    hint: Option<&[Control<f64>; HORIZON]>,
+    settings: &optim::Settings,
+) -> [Control<f64>; HORIZON] {
+    let screen = optim::Settings {
+        max_iters: SCREEN_ITERS.min(settings.max_iters),
+        ..*settings
+    };
+    let mut screened: Vec<([Control<f64>; HORIZON], f64)> = robust_starts(bounds, hint)
+        .iter()
+        .map(|s| plan_from(world, bounds, scenario, w, s, &screen))
+        .collect();
+    screened.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut best = screened[0];
+    let polish = optim::Settings {
+        max_iters: settings.max_iters.max(POLISH_ITERS),
+        ..*settings
+    };
+    for (u, _) in screened.iter().take(POLISHED) {
+        let polished = plan_from(world, bounds, scenario, w, u, &polish);
+        if polished.1 > best.1 {
+            best = polished;
+        }
+    }
+    best.0
 }
 
 #[cfg(test)]
@@ -93,7 +206,7 @@ mod tests {
     #[test]
     fn gradient_matches_finite_differences() {
         let world = World::default();
-        let w = [-0.1, 0.16, -0.11, 0.87, -0.44];
+        let w = [-0.1, 0.16, -0.11, 0.87, -0.44, 0.0];
         let u: Vec<f64> = (0..N).map(|i| 0.3 * ((i as f64) * 1.7).sin()).collect();
         let (r, g) = reward_and_gradient(&world, &scenario(), &w, &u);
         let flat = |u: &[f64]| -> [Control<f64>; HORIZON] {
@@ -121,7 +234,7 @@ mod tests {
     fn planned_controls_beat_the_start_and_stay_in_bounds() {
         let world = World::default();
         let bounds = Bounds::default();
-        let w = [-0.1, 0.16, -0.11, 0.87, -0.44];
+        let w = [-0.1, 0.16, -0.11, 0.87, -0.44, 0.0];
         let start = [[1.5, -0.5]; HORIZON];
         let u = plan(
             &world,
@@ -140,7 +253,7 @@ mod tests {
             &world,
             &bounds,
             &scenario(),
-            &[0.0, 0.0, -1.0, 0.0, 0.0],
+            &[0.0, 0.0, -1.0, 0.0, 0.0, 0.0],
             &start,
             &optim::Settings::default(),
         );

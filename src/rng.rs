@@ -28,6 +28,8 @@ pub enum Purpose {
     Run = 4,
     /// The Likert phase (perturbations, blinded order).
     Likert = 5,
+    /// The robust planner's fixed random starts, and the plan checks.
+    Planner = 6,
 }
 
 /// One step of splitmix64 (Steele, Lea & Flood, 2014), used to mix seeds.

@@ -169,6 +169,7 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
                             space,
                             ..cfg.engine.clone()
                         },
+                        w_true: cfg.oracle.w_true,
                     });
                 }
             }
@@ -179,7 +180,7 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
         runs: args.runs,
         queries: first.oracle.queries,
         seed: first.engine.seed,
-        w_true: first.oracle.w_true,
+        checkpoints: Vec::new(),
     })
 }
 
@@ -236,13 +237,14 @@ fn write_outputs(
 }
 
 pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
-    let plan = plan(args)?;
+    let mut plan = plan(args)?;
     let checkpoints = parse_list("--checkpoints", &args.checkpoints, |c| {
         c.parse::<usize>()
             .ok()
             .filter(|&q| q >= 1)
             .ok_or_else(|| format!("`{c}` is not a query number ≥ 1"))
     })?;
+    plan.checkpoints = checkpoints.clone();
     let started = drivepref::session::utc_now();
     let stamp = started.replace(':', "-");
     let dir = args

@@ -23,7 +23,12 @@ pub struct ExportArgs {
 
 pub fn run(args: &ExportArgs) -> Result<i32, CliError> {
     let s = open_readonly(&args.path)?;
-    let export = Export::new(s.engine.answers(), s.engine.samples(), &s.rebuilt.likert);
+    let export = Export::new(
+        s.config.engine.world.model,
+        s.engine.answers(),
+        s.engine.samples(),
+        &s.rebuilt.likert,
+    );
     let text = match args.format {
         Format::Toml => {
             let body = toml::to_string(&export).map_err(|e| CliError::Io(e.to_string()))?;

@@ -4,6 +4,7 @@ mod common;
 mod experiment_cmd;
 mod export_cmd;
 mod oracle_cmd;
+mod plan_check_cmd;
 mod replay_cmd;
 mod run_cmd;
 
@@ -32,6 +33,8 @@ enum Command {
     Replay(replay_cmd::ReplayArgs),
     /// Print what a session learned (weights, answers, Likert results).
     Export(export_cmd::ExportArgs),
+    /// Check the planner: how often it reaches the best of 64 random starts.
+    PlanCheck(plan_check_cmd::PlanCheckArgs),
 }
 
 /// Run the program; returns the exit code.
@@ -50,6 +53,7 @@ pub fn main() -> i32 {
         Some(Command::Experiment(args)) => experiment_cmd::run(&args),
         Some(Command::Replay(args)) => replay_cmd::run(&args),
         Some(Command::Export(args)) => export_cmd::run(&args),
+        Some(Command::PlanCheck(args)) => plan_check_cmd::run(&args),
         None => run_cmd::run(&run_cmd::RunArgs::default()),
     };
     match result {

@@ -4,8 +4,10 @@ use super::CliError;
 use super::common::{EngineArgs, OracleOverrides, create_journal, open_for_resume, resolve};
 use clap::Args;
 use drivepref::elicit::Elicitation;
-use drivepref::oracle::{self, StepReport};
+use drivepref::oracle::{self, RelativeSchedule, StepReport};
+use drivepref::relative::RelativeReference;
 use drivepref::session::{Header, NullLog, SessionLog};
+use drivepref::world::scenario_file::builtin_scenarios;
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
@@ -37,18 +39,25 @@ pub struct OracleArgs {
 
 fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::Result<()> {
     if json {
-        writeln!(
-            out,
-            "{}",
-            json!({"query": step.query, "m": step.m, "answer": step.answer.letter(),
-                   "psi": step.psi, "ms": step.ms, "objective": step.objective,
-                   "information_bits": step.information_bits,
-                   "answer_probability": step.answer_probability})
-        )?;
+        let mut line = json!({"query": step.query, "m": step.m, "answer": step.answer.letter(),
+               "psi": drivepref::reward::wire::shown(&step.psi), "ms": step.ms,
+               "objective": step.objective,
+               "information_bits": step.information_bits,
+               "answer_probability": step.answer_probability});
+        if let Some(r) = &step.relative_reward {
+            line["relative_reward"] = json!(r.mean);
+            line["relative_reward_min"] = json!(r.min);
+        }
+        writeln!(out, "{line}")?;
     } else {
+        let relative = step
+            .relative_reward
+            .as_ref()
+            .map(|r| format!("  rel={:.3} rel_min={:.3}", r.mean, r.min))
+            .unwrap_or_default();
         writeln!(
             out,
-            "query {:>3}  m={:.4}  answer={}  info={:.3}b  ms={:.1}",
+            "query {:>3}  m={:.4}  answer={}  info={:.3}b  ms={:.1}{relative}",
             step.query,
             step.m,
             step.answer.letter(),
@@ -86,6 +95,14 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             };
             (cfg, engine, log, None)
         };
+    let engine_cfg = engine.config().clone();
+    let relative = RelativeReference::new(
+        &engine_cfg.world,
+        &engine_cfg.bounds,
+        &builtin_scenarios(),
+        &cfg.oracle.w_true,
+        &engine_cfg.synthesis.planner,
+    );
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut write_error: Option<std::io::Error> = None;
@@ -97,6 +114,10 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         cfg.oracle.queries,
         log.as_mut(),
         pending.as_ref(),
+        Some(RelativeSchedule {
+            reference: &relative,
+            also_at: &[],
+        }),
         |step, _| {
             if write_error.is_none() {
                 write_error = print_step(&mut out, json, step).err();
@@ -111,9 +132,13 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
     let r = if json {
         writeln!(out, "{}", json!({"summary": summary}))
     } else {
+        let relative = match (summary.relative_reward, summary.relative_reward_min) {
+            (Some(mean), Some(min)) => format!(" rel={mean:.3} rel_min={min:.3}"),
+            _ => String::new(),
+        };
         writeln!(
             out,
-            "final: method={} queries={} m={:.4} median_ms={:.1} p95_ms={:.1}",
+            "final: method={} queries={} m={:.4}{relative} median_ms={:.1} p95_ms={:.1}",
             summary.method, summary.queries, summary.m, summary.median_ms, summary.p95_ms
         )
     };

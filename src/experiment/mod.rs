@@ -12,9 +12,11 @@ pub mod report;
 use crate::elicit::{Elicitation, EngineConfig};
 use crate::oracle;
 use crate::query::{Method, QuerySpace};
+use crate::relative::RelativeReference;
 use crate::reward::Weights;
 use crate::session::NullLog;
 use crate::teacher::Teacher;
+use crate::world::scenario_file::builtin_scenarios;
 use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -28,6 +30,8 @@ pub struct Arm {
     pub teacher: Teacher,
     /// The engine settings; its `method`, `space` and `seed` are set per arm and run.
     pub engine: EngineConfig,
+    /// The hidden true weights of this arm's world (normalised).
+    pub w_true: Weights,
 }
 
 impl Arm {
@@ -62,7 +66,8 @@ pub struct Plan {
     pub runs: usize,
     pub queries: usize,
     pub seed: u64,
-    pub w_true: Weights,
+    /// Answer counts at which relative reward is measured besides every 10th and the last.
+    pub checkpoints: Vec<usize>,
 }
 
 impl Plan {
@@ -97,6 +102,9 @@ pub struct RunResult {
     pub seed: u64,
     /// m after answers 1..=queries.
     pub m: Vec<f64>,
+    /// Relative reward (mean, min over the scenarios) after answers 1..=queries, where measured
+    /// (every 10th answer, the checkpoints and the last).
+    pub relative: Vec<Option<(f64, f64)>>,
     /// Milliseconds per query (sampling plus generation).
     pub ms: Vec<f64>,
     /// Answers that differ from the ideal teacher's (sign of w_true·ψ); ties and skips count.
@@ -127,6 +135,20 @@ pub struct Progress {
 /// answer: once set, unfinished runs are dropped and the finished ones returned.
 pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) + Sync)) -> Outcome {
     let start = Instant::now();
+    // The true reward's best and worst trajectories, once per arm (before any run).
+    let references: Vec<RelativeReference> = plan
+        .arms
+        .par_iter()
+        .map(|a| {
+            RelativeReference::new(
+                &a.engine.world,
+                &a.engine.bounds,
+                &builtin_scenarios(),
+                &a.w_true,
+                &a.engine.synthesis.planner,
+            )
+        })
+        .collect();
     let queries_done = AtomicUsize::new(0);
     let runs_done = AtomicUsize::new(0);
     // Run-major order: an early stop leaves every arm with about the same number of runs.
@@ -140,7 +162,7 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
             if cancel.load(Ordering::Relaxed) {
                 return None;
             }
-            let r = run_one(plan, arm, run, cancel, &|| {
+            let r = run_one(plan, arm, run, &references[arm], cancel, &|| {
                 let q = queries_done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress(Progress {
                     queries_done: q,
@@ -169,6 +191,7 @@ fn run_one(
     plan: &Plan,
     arm: usize,
     run: usize,
+    reference: &RelativeReference,
     cancel: &AtomicBool,
     on_answer: &dyn Fn(),
 ) -> Option<RunResult> {
@@ -181,18 +204,24 @@ fn run_one(
     let prior = engine.samples().w.clone();
     let mut m = Vec::with_capacity(plan.queries);
     let mut ms = Vec::with_capacity(plan.queries);
+    let mut relative = Vec::with_capacity(plan.queries);
     let mut disagreements = 0usize;
     let summary = oracle::run(
         &mut engine,
         &a.teacher,
-        &plan.w_true,
+        &a.w_true,
         plan.queries,
         &mut NullLog,
         None,
-        |step, _| {
+        Some(oracle::RelativeSchedule {
+            reference,
+            also_at: &plan.checkpoints,
+        }),
+        |step: &oracle::StepReport, _| {
             m.push(step.m);
             ms.push(step.ms);
-            let ideal = crate::teacher::ideal_answer(&plan.w_true, &step.psi);
+            relative.push(step.relative_reward.as_ref().map(|r| (r.mean, r.min)));
+            let ideal = crate::teacher::ideal_answer(&a.w_true, &step.psi);
             disagreements += usize::from(step.answer != ideal);
             on_answer();
             if cancel.load(Ordering::Relaxed) {
@@ -208,6 +237,7 @@ fn run_one(
         run,
         seed,
         m,
+        relative,
         ms,
         disagreements,
         prior,
@@ -221,7 +251,7 @@ mod tests {
     use crate::config::PAPER_W_TRUE;
 
     fn tiny_plan() -> Plan {
-        let mut engine = EngineConfig::default();
+        let mut engine = EngineConfig::paper();
         engine.sampler.samples = 200;
         engine.sampler.burn_in = 200;
         let arms = [Method::Active, Method::NonActive]
@@ -233,6 +263,7 @@ mod tests {
                     method,
                     ..engine.clone()
                 },
+                w_true: PAPER_W_TRUE,
             })
             .collect();
         Plan {
@@ -240,7 +271,7 @@ mod tests {
             runs: 2,
             queries: 4,
             seed: 5,
-            w_true: PAPER_W_TRUE,
+            checkpoints: Vec::new(),
         }
     }
 
@@ -264,6 +295,7 @@ mod tests {
             &PAPER_W_TRUE,
             4,
             &mut NullLog,
+            None,
             None,
             |s, _| {
                 m.push(s.m);

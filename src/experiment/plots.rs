@@ -7,8 +7,7 @@
 use super::curves::{Curve, runs_of};
 use super::{Outcome, Plan};
 use crate::query::{Method, QuerySpace};
-use crate::reward::{W_DIM, Weights, norm};
-use crate::world::FEATURE_NAMES;
+use crate::reward::{Weights, norm};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -269,9 +268,12 @@ pub fn weights_svg(plan: &Plan, outcome: &Outcome) -> Result<String, PlotError> 
     let posterior = directions(runs_of(outcome, arm).flat_map(|r| r.posterior.iter().copied()));
     let runs = runs_of(outcome, arm).count();
     let w_true = {
-        let n = norm(&plan.w_true).max(1e-12);
-        plan.w_true.map(|x| x / n)
+        let w = plan.arms[arm].w_true;
+        let n = norm(&w).max(1e-12);
+        w.map(|x| x / n)
     };
+    let world = &plan.arms[arm].engine.world;
+    let names = world.feature_names();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1500, 400)).into_drawing_area();
@@ -287,9 +289,9 @@ pub fn weights_svg(plan: &Plan, outcome: &Outcome) -> Result<String, PlotError> 
                 ("sans-serif", 20),
             )
             .map_err(|x| e(x.to_string()))?;
-        let panels = root.split_evenly((1, W_DIM));
+        let panels = root.split_evenly((1, names.len()));
         for (k, panel) in panels.iter().enumerate() {
-            draw_weight(panel, k, &prior, &posterior, w_true[k], k == 0)
+            draw_weight(panel, k, names[k], &prior, &posterior, w_true[k], k == 0)
                 .map_err(|x| e(x.to_string()))?;
         }
         root.present().map_err(|x| e(x.to_string()))?;
@@ -300,6 +302,7 @@ pub fn weights_svg(plan: &Plan, outcome: &Outcome) -> Result<String, PlotError> 
 fn draw_weight(
     area: &DrawingArea<SVGBackend, Shift>,
     k: usize,
+    name: &str,
     prior: &[Weights],
     posterior: &[Weights],
     truth: f64,
@@ -315,7 +318,7 @@ fn draw_weight(
         .fold(1.0f64, f64::max)
         * 1.1;
     let mut chart = ChartBuilder::on(area)
-        .caption(FEATURE_NAMES[k], ("sans-serif", 16))
+        .caption(name, ("sans-serif", 16))
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(45)

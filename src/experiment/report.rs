@@ -141,7 +141,26 @@ pub fn summary(
 ) -> String {
     let mut s = String::new();
     let cps = checkpoints(requested_checkpoints, plan.queries);
-    let w = plan.w_true.map(|x| format!("{x:.4}")).join(", ");
+    // Each world's w_true, once (arms of a world share it).
+    let mut truths: Vec<String> = Vec::new();
+    for a in &plan.arms {
+        let world = &a.engine.world;
+        let d = world.feature_count();
+        let line = format!(
+            "`{}` world: w_true = ({}), in the order {}",
+            world.model.name(),
+            a.w_true[..d]
+                .iter()
+                .map(|x| format!("{x:.4}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            world.feature_names().join(", ")
+        );
+        if !truths.contains(&line) {
+            truths.push(line);
+        }
+    }
+    let w = truths.join("; ");
     let _ = writeln!(s, "# drivepref experiment\n");
     let _ = writeln!(s, "Command: `{}`\n", meta.command);
     let _ = writeln!(
@@ -160,7 +179,7 @@ pub fn summary(
     let _ = writeln!(
         s,
         "- {} arms × {} runs ({seeds}; run r of every arm uses the same seed) × {} queries. \
-         w_true = ({w}), in the order road boundary, lanes, speed, heading, collision.",
+         {w}.",
         plan.arms.len(),
         plan.runs,
         plan.queries

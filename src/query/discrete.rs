@@ -1,7 +1,8 @@
 //! The non-synthesis baseline (Sec. VI): the best, by the same acquisition, of a fixed set
-//! of random query pairs drawn once per run (original method 6, `sampled_traj_alt`, 50 pairs).
+//! of random query pairs drawn once per run (original method 6, `sampled_traj_alt`, 50 pairs);
+//! in the road world, each drawn until it meets the world's limits.
 
-use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars};
+use super::{Context, Query, QueryGenerator, SynthesisConfig, random_query};
 use crate::reward::Weights;
 use crate::rng::{Purpose, Stream};
 use crate::world::{Bounds, QueryVars, World};
@@ -16,7 +17,7 @@ impl NonSynthesis {
         let mut rng = Stream::new(seed, Purpose::Run, 0);
         let candidates = (0..cfg.candidates.max(1))
             .map(|_| {
-                let v = random_vars(bounds, &mut rng);
+                let v = random_query(world, bounds, &mut rng, true);
                 let psi = v.psi(world);
                 (v, psi)
             })

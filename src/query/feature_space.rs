@@ -10,7 +10,7 @@
 
 use super::{Context, Query, QueryGenerator, SynthesisConfig};
 use crate::optim::maximize_in_box;
-use crate::reward::{W_DIM, Weights, norm};
+use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
 
 /// A query that is only a feature difference: it has no query variables.
@@ -23,10 +23,10 @@ fn abstract_query(psi: Weights, objective: f64, generator: &str) -> Query {
     }
 }
 
-/// A uniformly random unit vector in R⁵.
-pub fn random_unit(rng: &mut Stream) -> Weights {
+/// A uniformly random unit vector in R^dim (zero-padded).
+pub fn random_unit(rng: &mut Stream, dim: usize) -> Weights {
     loop {
-        let z: Weights = std::array::from_fn(|_| rng.normal());
+        let z: Weights = std::array::from_fn(|i| if i < dim { rng.normal() } else { 0.0 });
         let n = norm(&z);
         if n > 1e-12 {
             return z.map(|x| x / n);
@@ -35,8 +35,9 @@ pub fn random_unit(rng: &mut Stream) -> Weights {
 }
 
 fn unit(z: &[f64]) -> (Weights, f64) {
-    let n = norm(&std::array::from_fn(|i| z[i])).max(1e-12);
-    (std::array::from_fn(|i| z[i] / n), n)
+    let padded: Weights = std::array::from_fn(|i| z.get(i).copied().unwrap_or(0.0));
+    let n = norm(&padded).max(1e-12);
+    (padded.map(|x| x / n), n)
 }
 
 /// Active synthesis in feature space: maximise the acquisition over unit ψ, by L-BFGS on
@@ -57,23 +58,24 @@ impl QueryGenerator for ActiveFeatures {
     }
 
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
+        let dim = ctx.world.feature_count();
         let f = |z: &[f64]| {
             let (psi, n) = unit(z);
             let (v, g) = ctx.score(&psi);
             let along = crate::reward::dot(&g, &psi);
-            let grad = (0..W_DIM).map(|i| (g[i] - along * psi[i]) / n).collect();
+            let grad = (0..dim).map(|i| (g[i] - along * psi[i]) / n).collect();
             (v, grad)
         };
-        let (lo, hi) = (vec![-2.0; W_DIM], vec![2.0; W_DIM]);
+        let (lo, hi) = (vec![-2.0; dim], vec![2.0; dim]);
         let mut best: Option<(Weights, f64)> = None;
         for _ in 0..=self.cfg.restarts {
-            let start = random_unit(rng).to_vec();
+            let start = random_unit(rng, dim)[..dim].to_vec();
             let r = maximize_in_box(&f, &start, &lo, &hi, &self.cfg.optimizer);
             if best.as_ref().is_none_or(|(_, b)| r.value > *b) {
                 best = Some((unit(&r.x).0, r.value));
             }
         }
-        let (psi, v) = best.unwrap_or_else(|| (random_unit(rng), 0.0));
+        let (psi, v) = best.unwrap_or_else(|| (random_unit(rng, dim), 0.0));
         abstract_query(psi, v, self.name())
     }
 }
@@ -87,7 +89,7 @@ impl QueryGenerator for RandomFeatures {
     }
 
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
-        let psi = random_unit(rng);
+        let psi = random_unit(rng, ctx.world.feature_count());
         let v = ctx.score(&psi).0;
         abstract_query(psi, v, self.name())
     }
@@ -100,11 +102,11 @@ pub struct DiscreteFeatures {
 }
 
 impl DiscreteFeatures {
-    pub fn new(cfg: &SynthesisConfig, seed: u64) -> Self {
+    pub fn new(cfg: &SynthesisConfig, seed: u64, dim: usize) -> Self {
         let mut rng = Stream::new(seed, Purpose::Run, 1);
         DiscreteFeatures {
             candidates: (0..cfg.candidates.max(1))
-                .map(|_| random_unit(&mut rng))
+                .map(|_| random_unit(&mut rng, dim))
                 .collect(),
         }
     }
@@ -137,7 +139,13 @@ mod tests {
         let mut rng = Stream::new(3, Purpose::Run, 0);
         Samples {
             w: (0..400)
-                .map(|_| std::array::from_fn(|i| if i == 0 { 0.8 } else { 0.1 } * rng.normal()))
+                .map(|_| {
+                    std::array::from_fn(|i| match i {
+                        0 => 0.8 * rng.normal(),
+                        1..5 => 0.1 * rng.normal(),
+                        _ => 0.0,
+                    })
+                })
                 .collect(),
             params: Vec::new(),
             acceptance: 1.0,
@@ -159,7 +167,7 @@ mod tests {
         let cfg = SynthesisConfig::default();
         let active = ActiveFeatures::new(cfg).generate(&ctx, &mut rng);
         let random = RandomFeatures.generate(&ctx, &mut rng);
-        let discrete = DiscreteFeatures::new(&cfg, 1).generate(&ctx, &mut rng);
+        let discrete = DiscreteFeatures::new(&cfg, 1, 5).generate(&ctx, &mut rng);
         for q in [&active, &random, &discrete] {
             assert!((norm(&q.psi) - 1.0).abs() < 1e-9, "{q:?}");
             assert!(q.vars.is_empty());

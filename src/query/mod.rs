@@ -10,7 +10,9 @@ use crate::optim;
 use crate::reward::{AnswerModel, Samples, Weights};
 use crate::rng::Stream;
 use crate::world::{Bounds, Control, HORIZON, QUERY_DIM, QueryVars, Scenario, Trajectory, World};
+
 use serde::{Deserialize, Serialize};
+pub use synthesis::DEGENERATE_PSI;
 
 pub use discrete::NonSynthesis;
 pub use non_active::NonActive;
@@ -23,6 +25,7 @@ pub struct Query {
     /// All 38 query variables, in [`QueryVars`] order.
     pub vars: Vec<f64>,
     /// ψ = Φ(A) − Φ(B), clipped to norm ≤ 1 (the φ of eq. 7 used by the update).
+    #[serde(with = "crate::reward::wire")]
     pub psi: Weights,
     /// The acquisition value of this query (volume removal, eq. 9, or information in bits)
     /// under the samples it was made for.
@@ -180,6 +183,9 @@ pub struct SynthesisConfig {
     pub optimizer: optim::Settings,
     /// L-BFGS settings of the 10-variable planner.
     pub planner: optim::Settings,
+    /// Plan the start of synthesis (and the non-active baseline's A and B) with the robust
+    /// multi-start planner; false: from the drawn controls, as the original.
+    pub robust_starts: bool,
     /// Size of the non-synthesis baseline's fixed candidate set.
     pub candidates: usize,
 }
@@ -201,6 +207,7 @@ impl Default for SynthesisConfig {
                 ..optim::Settings::default()
             },
             candidates: 50,
+            robust_starts: false,
         }
     }
 }
@@ -224,7 +231,9 @@ pub fn make_generator(
         }
         (QuerySpace::Features, Method::Active) => Box::new(ActiveFeatures::new(*cfg)),
         (QuerySpace::Features, Method::NonActive) => Box::new(RandomFeatures),
-        (QuerySpace::Features, Method::NonSynthesis) => Box::new(DiscreteFeatures::new(cfg, seed)),
+        (QuerySpace::Features, Method::NonSynthesis) => {
+            Box::new(DiscreteFeatures::new(cfg, seed, world.feature_count()))
+        }
     }
 }
 
@@ -234,4 +243,64 @@ pub fn random_vars(bounds: &Bounds, rng: &mut Stream) -> QueryVars<f64> {
     QueryVars {
         values: std::array::from_fn(|i| rng.uniform_in(lo[i], hi[i])),
     }
+}
+
+/// Draws of [`random_vars`] tried before [`plausible_fallback`] in the road world.
+pub const PLAUSIBLE_DRAWS: usize = 200;
+
+/// Query variables uniform in the box and, in the road world, redrawn until the scenario (the
+/// other car and the start gap) meets the world's limits; with `whole`, until A and B do too.
+/// The paper's world: one draw, as the original.
+pub fn random_query(
+    world: &World,
+    bounds: &Bounds,
+    rng: &mut Stream,
+    whole: bool,
+) -> QueryVars<f64> {
+    use crate::world::limits::{is_plausible, scenario_is_plausible};
+    let first = random_vars(bounds, rng);
+    if world.model == crate::world::WorldModel::Paper {
+        return first;
+    }
+    let ok = |v: &QueryVars<f64>| {
+        if whole {
+            is_plausible(world, v)
+        } else {
+            scenario_is_plausible(world, v)
+        }
+    };
+    let mut v = first;
+    for _ in 0..PLAUSIBLE_DRAWS {
+        if ok(&v) {
+            return v;
+        }
+        v = random_vars(bounds, rng);
+    }
+    plausible_fallback(bounds, &v)
+}
+
+/// A plausible query near `v`: both cars pointed along the road with no steering, the other car
+/// moved a start gap ahead if too close. Meets the road world's limits for any `v` in the box.
+pub fn plausible_fallback(bounds: &Bounds, v: &QueryVars<f64>) -> QueryVars<f64> {
+    use crate::world::query_vars::{
+        CONTROLS_A, CONTROLS_B, HUMAN_START, OTHER_CONTROLS, OTHER_START,
+    };
+    let mut out = *v;
+    let up = std::f64::consts::FRAC_PI_2;
+    out.values[HUMAN_START + 2] = up;
+    out.values[OTHER_START + 2] = up;
+    for block in [OTHER_CONTROLS, CONTROLS_A, CONTROLS_B] {
+        for t in 0..HORIZON {
+            out.values[block + 2 * t] = 0.0;
+        }
+    }
+    let (dx, dy) = (
+        out.values[OTHER_START] - out.values[HUMAN_START],
+        out.values[OTHER_START + 1] - out.values[HUMAN_START + 1],
+    );
+    if (dx * dx + dy * dy).sqrt() < crate::world::limits::START_GAP + 0.05 {
+        let ahead = out.values[HUMAN_START + 1] + 0.3;
+        out.values[OTHER_START + 1] = ahead.min(bounds.other_start_hi[1]);
+    }
+    out
 }

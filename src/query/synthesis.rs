@@ -2,11 +2,12 @@
 //! removal, or information gain) over all 38 query variables (x⁰, u_R, u_H^A, u_H^B) by
 //! bounded L-BFGS with exact gradients.
 
-use super::{Context, Query, QueryGenerator, SynthesisConfig, random_vars};
+use super::{Context, Query, QueryGenerator, SynthesisConfig, random_query};
 use crate::optim::maximize_in_box;
-use crate::plan::plan;
-use crate::reward::Weights;
+use crate::plan::{plan, plan_robust};
+use crate::reward::{W_DIM, Weights};
 use crate::rng::Stream;
+use crate::world::limits::is_plausible;
 use crate::world::query_vars::{CONTROLS_A, CONTROLS_B};
 use crate::world::{CONTROL_DIM, HORIZON, QUERY_DIM, QueryVars, Scenario, World, value};
 use nalgebra::{Const, U1};
@@ -14,44 +15,63 @@ use num_dual::DualSVec64;
 
 type D = DualSVec64<QUERY_DIM>;
 
-/// ψ(q) and its Jacobian ∂ψ/∂q (5 × 38), exact by forward-mode dual numbers.
-pub fn psi_and_jacobian(world: &World, q: &[f64]) -> (Weights, [[f64; QUERY_DIM]; 5]) {
+fn partials(x: &D) -> [f64; QUERY_DIM] {
+    let g = x.eps.unwrap_generic(Const::<QUERY_DIM>, U1);
+    std::array::from_fn(|i| g[i])
+}
+
+/// ψ(q) and its Jacobian ∂ψ/∂q (W_DIM × 38), exact by forward-mode dual numbers.
+pub fn psi_and_jacobian(world: &World, q: &[f64]) -> (Weights, [[f64; QUERY_DIM]; W_DIM]) {
+    let (psi, jac, _, _) = psi_penalty_and_gradients(world, q);
+    (psi, jac)
+}
+
+/// ψ(q), ∂ψ/∂q, the world's limit penalty at q and its gradient, from one dual evaluation.
+#[allow(clippy::type_complexity)]
+pub fn psi_penalty_and_gradients(
+    world: &World,
+    q: &[f64],
+) -> (Weights, [[f64; QUERY_DIM]; W_DIM], f64, [f64; QUERY_DIM]) {
     let vars = QueryVars::<D> {
         values: std::array::from_fn(|i| D::from_re(q[i]).derivative(i)),
     };
-    let psi = vars.psi(world);
-    let jac = psi.map(|p| {
-        let g = p.eps.unwrap_generic(Const::<QUERY_DIM>, U1);
-        std::array::from_fn(|i| g[i])
-    });
-    (psi.map(value), jac)
+    let (psi, penalty) = vars.psi_and_penalty(world);
+    (
+        psi.map(value),
+        psi.map(|p| partials(&p)),
+        value(penalty),
+        partials(&penalty),
+    )
 }
 
-/// The synthesis objective (eq. 11, or information gain) at q and its gradient in q:
-/// (∂obj/∂ψ)·(∂ψ/∂q).
+/// The synthesis objective (eq. 11, or information gain) at q, less the world's limit penalty
+/// ([`crate::world::limits`]; none in the paper's world), and its gradient in q:
+/// (∂obj/∂ψ)·(∂ψ/∂q) − ∂penalty/∂q.
 pub fn objective_and_gradient(ctx: &Context<'_>, q: &[f64]) -> (f64, Vec<f64>) {
-    let (psi, jac) = psi_and_jacobian(ctx.world, q);
+    let (psi, jac, penalty, dpenalty) = psi_penalty_and_gradients(ctx.world, q);
     let (v, g) = ctx.score(&psi);
     let grad = (0..QUERY_DIM)
-        .map(|i| (0..5).map(|k| g[k] * jac[k][i]).sum())
+        .map(|i| (0..W_DIM).map(|k| g[k] * jac[k][i]).sum::<f64>() - dpenalty[i])
         .collect();
-    (v, grad)
+    (v - penalty, grad)
 }
 
 /// A weight vector to start a trajectory from: a random posterior sample, or a standard normal
-/// draw before the first answer (original `World.gen`).
+/// draw (in the world's dimension) before the first answer (original `World.gen`).
 pub fn start_weights(ctx: &Context<'_>, rng: &mut Stream) -> Weights {
     if ctx.answers == 0 || ctx.samples.is_empty() {
-        std::array::from_fn(|_| rng.normal())
+        let dim = ctx.world.feature_count();
+        std::array::from_fn(|i| if i < dim { rng.normal() } else { 0.0 })
     } else {
         ctx.samples.w[rng.index(ctx.samples.len())]
     }
 }
 
-/// The original initialisation: everything uniform in its box, then A and B each planned for its
-/// own plausible reward (steps 1–2 of `World.gen`).
+/// The original initialisation: everything uniform in its box (in the road world, a plausible
+/// scenario), then A and B each planned for its own plausible reward (steps 1–2 of `World.gen`);
+/// by the robust planner when `cfg.robust_starts`, else from the drawn controls as the original.
 pub fn initial_query(ctx: &Context<'_>, cfg: &SynthesisConfig, rng: &mut Stream) -> QueryVars<f64> {
-    let mut vars = random_vars(ctx.bounds, rng);
+    let mut vars = random_query(ctx.world, ctx.bounds, rng, false);
     let scenario = Scenario {
         human_start: vars.human_start(),
         other_start: vars.other_start(),
@@ -64,7 +84,18 @@ pub fn initial_query(ctx: &Context<'_>, cfg: &SynthesisConfig, rng: &mut Stream)
         } else {
             vars.controls_b()
         };
-        let u = plan(ctx.world, ctx.bounds, &scenario, &w, &start, &cfg.planner);
+        let u = if cfg.robust_starts {
+            plan_robust(
+                ctx.world,
+                ctx.bounds,
+                &scenario,
+                &w,
+                Some(&start),
+                &cfg.planner,
+            )
+        } else {
+            plan(ctx.world, ctx.bounds, &scenario, &w, &start, &cfg.planner)
+        };
         for t in 0..HORIZON {
             for c in 0..CONTROL_DIM {
                 vars.values[block + CONTROL_DIM * t + c] = u[t][c];
@@ -84,7 +115,8 @@ impl ActiveSynthesis {
         ActiveSynthesis { cfg }
     }
 
-    /// Synthesise from one start; returns the optimised variables and objective.
+    /// Synthesise from one start; returns the optimised variables and objective (the
+    /// acquisition less the limit penalty).
     pub fn synthesize_from(
         &self,
         ctx: &Context<'_>,
@@ -104,7 +136,8 @@ impl ActiveSynthesis {
 /// leave. It happens once the posterior is narrow, when the two planned starts coincide.
 pub const DEGENERATE_PSI: f64 = 1e-3;
 
-/// Extra starts, from uniformly random query variables, when the synthesised query is degenerate.
+/// Extra starts, from uniformly random query variables, when the synthesised query is degenerate
+/// or (road world) breaks the world's limits.
 pub const RESCUE_STARTS: usize = 4;
 
 impl QueryGenerator for ActiveSynthesis {
@@ -112,9 +145,9 @@ impl QueryGenerator for ActiveSynthesis {
         "active"
     }
 
-    /// The original's start (and `restarts` more like it); if the best query is degenerate,
-    /// up to [`RESCUE_STARTS`] starts from random variables (departure: the original code can
-    /// return such a query).
+    /// The original's start (and `restarts` more like it); if the best query is degenerate or
+    /// implausible, up to [`RESCUE_STARTS`] starts from random variables (departure: the
+    /// original code can return such a query); in the road world, a plausible query always.
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
         let start = initial_query(ctx, &self.cfg, rng);
         let mut best = self.synthesize_from(ctx, &start);
@@ -125,16 +158,34 @@ impl QueryGenerator for ActiveSynthesis {
                 best = (vars, v);
             }
         }
-        let shows_difference =
-            |vars: &QueryVars<f64>| crate::reward::norm(&vars.psi(ctx.world)) >= DEGENERATE_PSI;
-        if !shows_difference(&best.0) {
+        let usable = |vars: &QueryVars<f64>| {
+            crate::reward::norm(&vars.psi(ctx.world)) >= DEGENERATE_PSI
+                && is_plausible(ctx.world, vars)
+        };
+        if !usable(&best.0) {
+            let mut fallback = None;
             for _ in 0..RESCUE_STARTS {
-                let (vars, v) = self.synthesize_from(ctx, &random_vars(ctx.bounds, rng));
-                // A query that shows a difference beats any degenerate one.
-                if shows_difference(&vars) {
+                let from = random_query(ctx.world, ctx.bounds, rng, true);
+                let (vars, v) = self.synthesize_from(ctx, &from);
+                // A query that shows a difference within the limits beats any other.
+                if usable(&vars) {
                     best = (vars, v);
+                    fallback = None;
                     break;
                 }
+                if fallback.is_none() {
+                    fallback = Some(from);
+                }
+            }
+            if !is_plausible(ctx.world, &best.0) {
+                // Every optimised query broke a limit: a plausible start, as drawn.
+                let vars = if is_plausible(ctx.world, &start) {
+                    start
+                } else {
+                    fallback.unwrap_or(start)
+                };
+                let v = ctx.score(&vars.psi(ctx.world)).0;
+                best = (vars, v);
             }
         }
         Query::new(ctx.world, &best.0, best.1, self.name())
@@ -146,26 +197,32 @@ mod tests {
     use super::*;
     use crate::reward::{Samples, UpdateRule};
     use crate::rng::Purpose;
-    use crate::world::Bounds;
+
+    use crate::query::random_vars;
 
     #[test]
     fn jacobian_matches_finite_differences() {
-        let world = World::default();
-        let bounds = Bounds::default();
+        for world in [World::paper(), World::road()] {
+            jacobian_matches_finite_differences_in(&world);
+        }
+    }
+
+    fn jacobian_matches_finite_differences_in(world: &World) {
+        let bounds = world.bounds();
         let mut rng = Stream::new(11, Purpose::Run, 0);
         for _ in 0..3 {
             let q = random_vars(&bounds, &mut rng);
-            let (psi, jac) = psi_and_jacobian(&world, &q.values);
-            let direct = q.psi(&world);
-            assert!((0..5).all(|k| (psi[k] - direct[k]).abs() < 1e-12));
+            let (psi, jac) = psi_and_jacobian(world, &q.values);
+            let direct = q.psi(world);
+            assert!((0..W_DIM).all(|k| (psi[k] - direct[k]).abs() < 1e-12));
             for i in 0..QUERY_DIM {
                 let h = 1e-6;
                 let mut p = q;
                 p.values[i] += h;
                 let mut m = q;
                 m.values[i] -= h;
-                let (pp, pm) = (p.psi(&world), m.psi(&world));
-                for k in 0..5 {
+                let (pp, pm) = (p.psi(world), m.psi(world));
+                for k in 0..W_DIM {
                     let fd = (pp[k] - pm[k]) / (2.0 * h);
                     assert!(
                         (jac[k][i] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
@@ -179,34 +236,47 @@ mod tests {
 
     #[test]
     fn objective_gradient_matches_finite_differences() {
-        let world = World::default();
-        let bounds = Bounds::default();
+        for world in [World::paper(), World::road()] {
+            objective_gradient_matches_finite_differences_in(&world);
+        }
+    }
+
+    fn objective_gradient_matches_finite_differences_in(world: &World) {
+        let bounds = world.bounds();
+        let dim = world.feature_count();
         let mut rng = Stream::new(12, Purpose::Run, 0);
         let samples = Samples {
             w: (0..300)
-                .map(|_| std::array::from_fn(|_| 0.4 * rng.normal()))
+                .map(|_| std::array::from_fn(|i| if i < dim { 0.4 * rng.normal() } else { 0.0 }))
                 .collect(),
             params: Vec::new(),
             acceptance: 1.0,
         };
         let ctx = Context {
-            world: &world,
+            world,
             bounds: &bounds,
             samples: &samples,
             model: UpdateRule::Logistic.into(),
             acquisition: crate::query::Acquisition::Information,
             answers: 1,
         };
-        let q = random_vars(&bounds, &mut rng);
-        let (_, g) = objective_and_gradient(&ctx, &q.values);
+        // Three points: in the road world the first breaks a limit (the penalty is exercised).
+        for _ in 0..3 {
+            let q = random_vars(&bounds, &mut rng);
+            objective_gradient_matches_at(&ctx, &q);
+        }
+    }
+
+    fn objective_gradient_matches_at(ctx: &Context<'_>, q: &QueryVars<f64>) {
+        let (_, g) = objective_and_gradient(ctx, &q.values);
         for i in 0..QUERY_DIM {
             let h = 1e-6;
             let mut p = q.values;
             p[i] += h;
             let mut m = q.values;
             m[i] -= h;
-            let fd = (objective_and_gradient(&ctx, &p).0 - objective_and_gradient(&ctx, &m).0)
-                / (2.0 * h);
+            let fd =
+                (objective_and_gradient(ctx, &p).0 - objective_and_gradient(ctx, &m).0) / (2.0 * h);
             assert!(
                 (g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
                 "{i}: {} vs {fd}",

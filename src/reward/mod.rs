@@ -6,6 +6,7 @@ pub mod likelihood;
 pub mod posterior;
 pub mod sampler;
 pub mod samples;
+pub mod wire;
 
 pub use alignment::alignment;
 pub use answer_model::{AnswerModel, Param};
@@ -14,16 +15,17 @@ pub use posterior::{Answer, Comparison, Posterior};
 pub use sampler::{AdaptiveMetropolis, SamplerConfig};
 pub use samples::Samples;
 
-/// Dimension of w (one weight per feature).
+/// Capacity of w (one weight per feature of the largest world). A world with d < W_DIM features
+/// keeps the weights past d at exactly 0.
 pub const W_DIM: usize = crate::world::FEATURE_DIM;
 
-/// A weight vector in the paper's feature order.
+/// A weight vector in the paper's feature order (zero-padded past the world's features).
 pub type Weights = [f64; W_DIM];
 
 /// w · x.
 #[inline]
 pub fn dot(a: &Weights, b: &Weights) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4]
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
 }
 
 /// ‖w‖.

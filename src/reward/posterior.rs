@@ -49,6 +49,7 @@ impl Answer {
 /// One answered query: the feature difference φ = Φ(A) − Φ(B) and the answer.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Comparison {
+    #[serde(with = "super::wire")]
     pub psi: Weights,
     pub answer: Answer,
 }
@@ -58,6 +59,8 @@ pub struct Comparison {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Posterior {
     pub model: AnswerModel,
+    /// d, the number of weights (the world's features); the prior is the unit ball of R^d.
+    dim: usize,
     comparisons: Vec<Comparison>,
     /// I_t·φ_t of each strict answer (P(B | φ) = P(A | −φ)), kept contiguous for the
     /// sampler's inner loop.
@@ -77,10 +80,11 @@ impl From<UpdateRule> for AnswerModel {
 }
 
 impl Posterior {
-    /// The prior: uniform on the unit ball.
-    pub fn prior(model: impl Into<AnswerModel>) -> Self {
+    /// The prior: uniform on the unit ball of R^dim (dim = the world's feature count, ≤ W_DIM).
+    pub fn prior(model: impl Into<AnswerModel>, dim: usize) -> Self {
         Posterior {
             model: model.into(),
+            dim: dim.clamp(1, super::W_DIM),
             comparisons: Vec::new(),
             strict: Vec::new(),
             ties: Vec::new(),
@@ -114,6 +118,11 @@ impl Posterior {
             Answer::Skip => {}
         }
         Some(c)
+    }
+
+    /// d, the number of weights sampled.
+    pub fn dim(&self) -> usize {
+        self.dim
     }
 
     pub fn comparisons(&self) -> &[Comparison] {
@@ -153,18 +162,21 @@ mod tests {
 
     #[test]
     fn density_by_hand() {
-        let mut p = Posterior::prior(UpdateRule::Hinge);
-        let psi = [0.5, 0.0, 0.0, 0.0, 0.0];
+        let mut p = Posterior::prior(UpdateRule::Hinge, 5);
+        let psi = [0.5, 0.0, 0.0, 0.0, 0.0, 0.0];
         p.add(Comparison {
             psi,
             answer: Answer::A,
         });
         // A preferred: w·φ < 0 is penalised by exp(w·φ).
-        assert_eq!(p.log_density(&[0.4, 0.0, 0.0, 0.0, 0.0]), 0.0);
-        assert!((p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0]) + 0.2).abs() < 1e-15);
-        assert_eq!(p.log_density(&[1.0, 0.0, 0.0, 0.0, 0.0]), f64::NEG_INFINITY);
+        assert_eq!(p.log_density(&[0.4, 0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
+        assert!((p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0]) + 0.2).abs() < 1e-15);
+        assert_eq!(
+            p.log_density(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            f64::NEG_INFINITY
+        );
         p.pop();
         assert!(p.is_empty());
-        assert_eq!(p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0]), 0.0);
+        assert_eq!(p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
     }
 }

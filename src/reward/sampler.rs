@@ -84,21 +84,25 @@ impl AdaptiveMetropolis {
     /// log β and log δ when the answer model learns them (their samples go to `Samples::params`).
     pub fn sample(&self, posterior: &Posterior, rng: &mut Stream) -> Samples {
         let m = posterior.model;
-        match usize::from(m.beta.is_learned()) + usize::from(m.delta.is_learned()) {
-            0 => self.sample_state::<W_DIM>(posterior, rng),
-            1 => self.sample_state::<{ W_DIM + 1 }>(posterior, rng),
+        let learned = usize::from(m.beta.is_learned()) + usize::from(m.delta.is_learned());
+        match posterior.dim() + learned {
+            ..=5 => self.sample_state::<5>(posterior, rng),
+            6 => self.sample_state::<6>(posterior, rng),
+            7 => self.sample_state::<7>(posterior, rng),
             _ => self.sample_state::<{ W_DIM + 2 }>(posterior, rng),
         }
     }
 
-    /// The chain over (w, [log β], [log δ]) with D = 5 + the number of learned parameters.
+    /// The chain over (w, [log β], [log δ]) with D = d + the number of learned parameters
+    /// (d = the posterior's dimension, 5 or 6).
     fn sample_state<const D: usize>(&self, posterior: &Posterior, rng: &mut Stream) -> Samples {
         let model = posterior.model;
-        let beta_at = model.beta.is_learned().then_some(W_DIM);
+        let dim = posterior.dim();
+        let beta_at = model.beta.is_learned().then_some(dim);
         let delta_at = model
             .delta
             .is_learned()
-            .then_some(W_DIM + usize::from(beta_at.is_some()));
+            .then_some(dim + usize::from(beta_at.is_some()));
         let params = |x: &SVector<f64, D>| {
             (
                 beta_at.map_or(model.beta.center(), |i| x[i].exp()),
@@ -109,7 +113,9 @@ impl AdaptiveMetropolis {
             beta_at.map_or(0.0, |i| model.beta.log_prior(x[i]))
                 + delta_at.map_or(0.0, |i| model.delta.log_prior(x[i]))
         };
-        let w_of = |x: &SVector<f64, D>| -> Weights { [x[0], x[1], x[2], x[3], x[4]] };
+        let w_of = |x: &SVector<f64, D>| -> Weights {
+            std::array::from_fn(|i| if i < dim { x[i] } else { 0.0 })
+        };
         let mut start = SVector::<f64, D>::zeros();
         for (at, p) in [(beta_at, model.beta), (delta_at, model.delta)] {
             if let Some(i) = at {
@@ -126,7 +132,7 @@ impl AdaptiveMetropolis {
         );
         Samples {
             w: states.iter().map(w_of).collect(),
-            params: if D == W_DIM {
+            params: if D == dim {
                 Vec::new()
             } else {
                 states.iter().map(params).collect()
@@ -212,7 +218,7 @@ mod tests {
     #[test]
     fn uniform_ball_moments() {
         // Uniform on the 5-ball: E[w] = 0, E[w_i²] = 1/(d+2) = 1/7, E‖w‖² = 5/7.
-        let s = run(&Posterior::prior(UpdateRule::Hinge), 1, 20_000);
+        let s = run(&Posterior::prior(UpdateRule::Hinge, 5), 1, 20_000);
         assert_eq!(s.len(), 20_000);
         assert!(s.w.iter().all(|w| norm(w) < 1.0));
         let m = s.mean();
@@ -228,9 +234,9 @@ mod tests {
         // One decisive answer (φ = 1000·e1, A preferred) leaves the half ball w1 > 0, whose
         // marginal ∝ (1 − w1²)² gives E[w1] = (1/6)/(8/15) = 0.3125.
         for rule in [UpdateRule::Hinge, UpdateRule::Logistic] {
-            let mut p = Posterior::prior(rule);
+            let mut p = Posterior::prior(rule, 5);
             p.add(Comparison {
-                psi: [1000.0, 0.0, 0.0, 0.0, 0.0],
+                psi: [1000.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 answer: Answer::A,
             });
             let s = run(&p, 2, 20_000);
@@ -243,7 +249,7 @@ mod tests {
 
     #[test]
     fn same_seed_same_samples() {
-        let p = Posterior::prior(UpdateRule::Hinge);
+        let p = Posterior::prior(UpdateRule::Hinge, 5);
         assert_eq!(run(&p, 5, 100), run(&p, 5, 100));
         assert_ne!(run(&p, 5, 100), run(&p, 6, 100));
     }
@@ -251,9 +257,10 @@ mod tests {
     /// Answers drawn with rationality `beta_true` from w = (0.9, 0, 0, 0, 0) to random ψ.
     fn boltzmann_answers(model: crate::reward::AnswerModel, beta_true: f64) -> Posterior {
         let mut rng = Stream::new(9, Purpose::Teacher, 0);
-        let mut p = Posterior::prior(model);
+        let mut p = Posterior::prior(model, 5);
         for _ in 0..300 {
-            let psi: crate::reward::Weights = std::array::from_fn(|_| 0.4 * rng.normal());
+            let psi: crate::reward::Weights =
+                std::array::from_fn(|i| if i < 5 { 0.4 * rng.normal() } else { 0.0 });
             let y = 0.9 * psi[0];
             let answer = if rng.bernoulli(crate::reward::likelihood::logistic(beta_true * y)) {
                 Answer::A

@@ -30,7 +30,7 @@ pub struct Header {
     /// Number of queries the session was started for.
     pub queries: usize,
     /// Reference answers the posterior started from (`run --prior`), as (ψ, answer) pairs.
-    #[serde(default)]
+    #[serde(default, with = "crate::reward::wire::pairs")]
     pub reference: Vec<(Weights, Answer)>,
     /// UTC date-time the session started (a timing field).
     pub created: String,
@@ -58,6 +58,7 @@ pub struct LikertRecord {
     /// `w*`, `w1` (slight perturbation) or `w2` (large perturbation).
     pub condition: String,
     /// The weights the trajectory was optimal for.
+    #[serde(with = "crate::reward::wire")]
     pub weights: Weights,
     /// 1 (not at all like my preference) … 7 (exactly my preference).
     pub rating: u8,
@@ -77,6 +78,7 @@ pub enum Event {
         answer: Answer,
         /// Time from showing to the answer (timing).
         response_ms: f64,
+        #[serde(with = "crate::reward::wire")]
         posterior_mean: Weights,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         m: Option<f64>,

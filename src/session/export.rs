@@ -1,8 +1,8 @@
 //! Export of what a session learned, in a documented schema (README, "Export schema").
 
 use super::LikertRecord;
-use crate::reward::{Samples, W_DIM, Weights, norm};
-use crate::world::features::FEATURE_KEYS;
+use crate::reward::{Samples, Weights, norm};
+use crate::world::WorldModel;
 use serde::{Deserialize, Serialize};
 
 /// Schema name and version of an export.
@@ -40,14 +40,19 @@ pub struct Export {
 }
 
 impl Export {
-    pub fn new(answers: usize, samples: &Samples, likert: &[LikertRecord]) -> Self {
+    pub fn new(
+        world: WorldModel,
+        answers: usize,
+        samples: &Samples,
+        likert: &[LikertRecord],
+    ) -> Self {
         let mean = samples.mean();
         let sd = samples.sd();
         let n = norm(&mean);
         let unit: Weights = if n > 0.0 { mean.map(|x| x / n) } else { mean };
-        let weights = (0..W_DIM)
+        let weights = (0..world.feature_count())
             .map(|i| WeightSummary {
-                feature: FEATURE_KEYS[i].to_string(),
+                feature: world.feature_keys()[i].to_string(),
                 mean: mean[i],
                 sd: sd[i],
             })
@@ -73,7 +78,7 @@ impl Export {
         Export {
             schema: EXPORT_SCHEMA.to_string(),
             answers,
-            w_true: unit.to_vec(),
+            w_true: unit[..world.feature_count()].to_vec(),
             weights,
             likert,
         }

@@ -12,7 +12,11 @@ pub use reader::{Journal, read_journal};
 pub use writer::{JournalWriter, NullLog, SessionLog};
 
 /// The journal format version this program writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+///
+/// 2: the header's config names the world (`world.model`) and the planner
+/// (`synthesis.robust_starts`); vectors have one entry per feature of the world. A format-1
+/// journal is read as the paper's world with single-start planning.
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

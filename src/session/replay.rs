@@ -23,6 +23,7 @@ pub struct Rebuilt {
 /// The checked config of a journal's header.
 pub fn header_config(source: &str, header: &Header) -> Result<ValidConfig, InputError> {
     let mut cfg: Config = header.config.clone();
+    cfg.upgrade_from_format(header.format);
     cfg.oracle.seed = header.seed;
     cfg.validate(source, "")
         .map_err(|e| InputError::new(source, format!("header config: {e}")).at_line(1))

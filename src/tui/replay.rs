@@ -3,10 +3,9 @@
 
 use super::lane_plot::{LanePlot, y_range};
 use super::view::{block, screen_areas, weight_bar};
-use crate::reward::{Answer, W_DIM, Weights};
+use crate::reward::{Answer, Weights};
 use crate::session::{Event, Journal};
-use crate::world::features::FEATURE_NAMES;
-use crate::world::{Road, Trajectory, World};
+use crate::world::{Road, Trajectory, World, WorldModel};
 use ratatui::Frame;
 use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 use ratatui::layout::{Constraint, Layout};
@@ -30,6 +29,8 @@ pub struct ReplayStep {
 /// The viewer's model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReplayView {
+    /// The world the session was in.
+    pub world: WorldModel,
     pub steps: Vec<ReplayStep>,
     pub current: usize,
     pub title: String,
@@ -71,6 +72,7 @@ impl ReplayView {
             }
         }
         ReplayView {
+            world: world.model,
             steps,
             current: 0,
             title,
@@ -129,8 +131,8 @@ impl ReplayView {
             Line::raw(format!("answer: {}", s.answer.letter())),
             Line::raw(""),
         ];
-        for i in 0..W_DIM {
-            let name: String = FEATURE_NAMES[i].chars().take(10).collect();
+        for (i, name) in self.world.feature_names().iter().enumerate() {
+            let name: String = name.chars().take(10).collect();
             lines.push(Line::raw(format!(
                 "{name:<10} {} {:+.2}",
                 weight_bar(s.mean_after[i], 0.0, 9),

@@ -3,8 +3,8 @@
 use super::app::{App, Overlay, Screen};
 use super::lane_plot::{LanePlot, y_range};
 use crate::likert::Condition;
-use crate::reward::{W_DIM, Weights};
-use crate::world::{Road, features::FEATURE_NAMES};
+use crate::reward::Weights;
+use crate::world::{Road, WorldModel};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Modifier, Style};
@@ -191,8 +191,8 @@ pub fn weight_bar(mean: f64, sd: f64, width: usize) -> String {
 }
 
 /// Plain words for how A and B differ, from the two largest entries of ψ = Φ(A) − Φ(B).
-pub fn describe_difference(psi: &Weights) -> String {
-    let mut idx: Vec<usize> = (0..W_DIM).collect();
+pub fn describe_difference(world: WorldModel, psi: &Weights) -> String {
+    let mut idx: Vec<usize> = (0..world.feature_count()).collect();
     idx.sort_by(|a, b| psi[*b].abs().total_cmp(&psi[*a].abs()));
     let phrase = |i: usize| -> Option<String> {
         let v = psi[i];
@@ -200,13 +200,7 @@ pub fn describe_difference(psi: &Weights) -> String {
             return None;
         }
         let (more, less) = if v > 0.0 { ("A", "B") } else { ("B", "A") };
-        Some(match i {
-            0 => format!("{more} gets nearer the road edge"),
-            1 => format!("{more} keeps to a lane centre"),
-            2 => format!("{less} keeps closer to the speed limit"),
-            3 => format!("{more} points along the road"),
-            _ => format!("{more} gets closer to the other car"),
-        })
+        Some(world.more_of(i, more, less))
     };
     let parts: Vec<String> = idx.iter().take(2).filter_map(|i| phrase(*i)).collect();
     if parts.is_empty() {
@@ -223,8 +217,8 @@ fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
     let bar_w = if inner.width >= 34 { 15 } else { 9 };
     let mut lines: Vec<Line> = Vec::new();
     if let Some(q) = &app.query {
-        for i in 0..W_DIM {
-            let name: String = FEATURE_NAMES[i].chars().take(10).collect();
+        for (i, name) in q.world.feature_names().iter().enumerate() {
+            let name: String = name.chars().take(10).collect();
             lines.push(Line::raw(format!(
                 "{name:<10} {} {:+.2}",
                 weight_bar(q.mean[i], q.sd[i], bar_w),
@@ -235,7 +229,7 @@ fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
         lines.push(Line::raw(""));
         lines.push(Line::raw(format!(
             "A vs B: {}",
-            describe_difference(&q.query.psi)
+            describe_difference(q.world, &q.query.psi)
         )));
         lines.push(Line::raw(""));
     }

@@ -6,8 +6,8 @@ use crate::likert::{LikertItem, build_items};
 use crate::query::Query;
 use crate::reward::{Answer, Weights};
 use crate::session::{Event, LikertRecord, SessionLog};
-use crate::world::Trajectory;
 use crate::world::scenario::NamedScenario;
+use crate::world::{Trajectory, WorldModel};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::thread::JoinHandle;
 
@@ -16,6 +16,8 @@ use std::thread::JoinHandle;
 pub struct QueryView {
     /// 1-based query number.
     pub index: usize,
+    /// The world the query is set in (names the features).
+    pub world: WorldModel,
     pub query: Query,
     pub other: Trajectory,
     pub a: Trajectory,
@@ -129,6 +131,7 @@ impl EngineTask {
         let shown = query.trajectories(&self.engine.config().world);
         Ok(Reply::Query(Box::new(QueryView {
             index,
+            world: self.engine.config().world.model,
             other: shown.other,
             a: shown.a,
             b: shown.b,

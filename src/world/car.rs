@@ -9,6 +9,10 @@ pub const CONTROL_DIM: usize = 2;
 /// Steps per trajectory, each with its own control (original code: `World(5, ...)`).
 pub const HORIZON: usize = 5;
 
+/// ε of the road world's smooth speed clamp (road units per second): a stopped car creeps at
+/// ε/2 = 0.005 at most.
+pub const STOP_SMOOTHING: f64 = 0.01;
+
 /// A car state `[x, y, θ, v]`.
 pub type State<T> = [T; STATE_DIM];
 /// A control `[u1 steering, u2 acceleration]`.
@@ -50,6 +54,17 @@ impl Dynamics {
         ]
     }
 
+    /// One step of the road world: eq. 17, then the speed kept ≥ 0 by the smooth clamp
+    /// v ← (v + √(v² + ε²))/2, ε = [`STOP_SMOOTHING`] (so a car brakes to a stop, never reverses;
+    /// the gradient stays exact and nonzero). Departure from the paper, whose cars reverse.
+    #[inline]
+    pub fn step_forward<T: Scalar>(&self, x: &State<T>, u: &Control<T>) -> State<T> {
+        let mut next = self.step(x, u);
+        let v = next[3];
+        next[3] = (v + (v * v + lift::<T>(STOP_SMOOTHING * STOP_SMOOTHING)).sqrt()) * 0.5;
+        next
+    }
+
     /// The states x₁ … x_T reached by applying `controls` from `x0` (x0 itself excluded).
     pub fn rollout<T: Scalar>(
         &self,
@@ -82,6 +97,23 @@ mod tests {
         assert!((next[1] - 0.1).abs() < 1e-15);
         assert!((next[2] - (std::f64::consts::FRAC_PI_2 + 0.1)).abs() < 1e-15);
         assert!((next[3] - 0.6).abs() < 1e-15);
+    }
+
+    #[test]
+    fn forward_step_never_reverses() {
+        let d = Dynamics::default();
+        let mut x = [0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.3];
+        let mut y_last = 0.0;
+        for _ in 0..20 {
+            x = d.step_forward(&x, &[0.0, -1.0]);
+            assert!(x[3] > 0.0 && x[3] < 0.31);
+            assert!(x[1] >= y_last);
+            y_last = x[1];
+        }
+        // Away from a stop it is Euler's step within 1e-4.
+        let plain: State<f64> = d.step(&[0.0, 0.0, 1.0, 0.6], &[0.5, 0.2]);
+        let fwd: State<f64> = d.step_forward(&[0.0, 0.0, 1.0, 0.6], &[0.5, 0.2]);
+        assert!((plain[3] - fwd[3]).abs() < 1e-4);
     }
 
     #[test]

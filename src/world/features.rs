@@ -1,22 +1,27 @@
-//! The five features φ of the paper (Sec. VI), in the paper's order, and their sum Φ (eq. 3).
+//! The five features φ of the paper's world (Sec. VI), in the paper's order, and their sum Φ
+//! (eq. 3).
 //!
 //! The original code stores them as [lanes, fences, heading, collision, speed]; drivepref uses the
 //! paper's order w1..w5 = road boundary, lanes, speed, heading, collision everywhere.
 
 use super::{HORIZON, Road, Scalar, State, lift};
 
-/// Number of features d.
-pub const FEATURE_DIM: usize = 5;
+/// Capacity of a feature (and weight) vector: the largest world's feature count (the road
+/// world's 6). A world with fewer features leaves the rest at exactly 0.
+pub const FEATURE_DIM: usize = 6;
 
-/// A feature vector in the paper's order.
+/// Number of features d of the paper's world.
+pub const PAPER_FEATURES: usize = 5;
+
+/// A feature vector in the paper's order (zero-padded to the capacity).
 pub type Features<T> = [T; FEATURE_DIM];
 
 /// The paper's names of the features, in order.
-pub const FEATURE_NAMES: [&str; FEATURE_DIM] =
+pub const FEATURE_NAMES: [&str; PAPER_FEATURES] =
     ["road boundary", "lanes", "speed", "heading", "collision"];
 
 /// Short names (for narrow screens and file keys).
-pub const FEATURE_KEYS: [&str; FEATURE_DIM] =
+pub const FEATURE_KEYS: [&str; PAPER_FEATURES] =
     ["road_boundary", "lanes", "speed", "heading", "collision"];
 
 /// Desired speed of the speed feature (original `speed(1.)`; the paper's v_max).
@@ -33,7 +38,7 @@ pub const COLLISION_SD_ACROSS: f64 = 0.03;
 /// - f4 heading: θ_H · n = sin θ (the road points along +y);
 /// - f5 collision: exp(−½(d_h²/0.07² + d_w²/0.03²)), d = r − h split along/across r's heading.
 #[inline]
-pub fn step_features<T: Scalar>(road: &Road, h: &State<T>, r: &State<T>) -> Features<T> {
+pub fn step_features<T: Scalar>(road: &Road, h: &State<T>, r: &State<T>) -> [T; PAPER_FEATURES] {
     let x = h[0];
     let boundary = road.gaussian(x, road.fences[0]) + road.gaussian(x, road.fences[1]);
     let lanes = road.gaussian(x, road.lane_centres[0])
@@ -56,10 +61,11 @@ pub fn step_features<T: Scalar>(road: &Road, h: &State<T>, r: &State<T>) -> Feat
 /// `Feature.total` in the original code.
 pub fn trajectory_features<T: Scalar>(
     road: &Road,
-    human: &[State<T>; HORIZON],
-    other: &[State<T>; HORIZON],
-) -> Features<T> {
-    let mut total = [lift::<T>(0.0); FEATURE_DIM];
+    human: &[State<T>],
+    other: &[State<T>],
+) -> [T; PAPER_FEATURES] {
+    debug_assert_eq!(human.len(), HORIZON);
+    let mut total = [lift::<T>(0.0); PAPER_FEATURES];
     for (h, r) in human.iter().zip(other) {
         let f = step_features(road, h, r);
         for (acc, v) in total.iter_mut().zip(f) {

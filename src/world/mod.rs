@@ -1,21 +1,33 @@
-//! The paper's 2D driving world (Sadigh et al., RSS 2017, Sec. VI), generic over the scalar.
+//! The driving worlds, generic over the scalar: the paper's 2D world (Sadigh et al., RSS 2017,
+//! Sec. VI) and the `road` world (features that mean what a person sees).
 //!
 //! Everything here is written once for any [`Scalar`]: plain `f64` for simulation and drawing,
 //! and `num_dual` dual numbers when an optimiser needs exact derivatives. This module knows nothing
 //! of posteriors, queries or terminals.
+//!
+//! **The seam.** A world is its dynamics, its features and its limits; [`World`] dispatches on
+//! [`WorldModel`] to the paper's ([`features`], [`Dynamics::step`]) or the road's
+//! ([`road_features`], [`Dynamics::step_forward`], [`limits`]). The posterior, synthesis, journal
+//! and faces are shared. Feature vectors have a fixed capacity of [`FEATURE_DIM`] = 6 entries; a
+//! world with fewer features (the paper's 5) leaves the rest at exactly 0, so every dot product,
+//! norm and random draw is that of its own dimension ([`World::feature_count`]).
 
 pub mod bounds;
 pub mod car;
 pub mod features;
+pub mod limits;
+pub mod model;
 pub mod query_vars;
 pub mod road;
+pub mod road_features;
 pub mod scenario;
 pub mod scenario_file;
 pub mod trajectory;
 
 pub use bounds::Bounds;
 pub use car::{CONTROL_DIM, Control, Dynamics, HORIZON, STATE_DIM, State};
-pub use features::{FEATURE_DIM, FEATURE_NAMES, Features};
+pub use features::{FEATURE_DIM, Features};
+pub use model::WorldModel;
 pub use query_vars::{QUERY_DIM, QueryVars};
 pub use road::Road;
 pub use scenario::Scenario;
@@ -33,25 +45,106 @@ pub fn lift<T: Scalar>(x: f64) -> T {
     T::from(x)
 }
 
-/// The world: car dynamics and road. Both cars obey the same dynamics.
+/// The world: its model, car dynamics and road. Both cars obey the same dynamics.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct World {
+    pub model: WorldModel,
     pub dynamics: Dynamics,
     pub road: Road,
 }
 
 impl World {
-    /// Φ(ξ) of the human car driving `human_controls` from `human_start` while the other car
-    /// drives `other_controls` from `other_start` (eqs. 3–4: φ summed over the steps).
+    /// The paper's world with the original constants.
+    pub fn paper() -> Self {
+        World::default()
+    }
+
+    /// The road world with the original road and dynamics constants.
+    pub fn road() -> Self {
+        World {
+            model: WorldModel::Road,
+            ..World::default()
+        }
+    }
+
+    /// Number of features (and weights) of this world: 5 (paper) or 6 (road).
+    pub fn feature_count(&self) -> usize {
+        self.model.feature_count()
+    }
+
+    /// The features' names, in order.
+    pub fn feature_names(&self) -> &'static [&'static str] {
+        self.model.feature_names()
+    }
+
+    /// The features' short names (file keys).
+    pub fn feature_keys(&self) -> &'static [&'static str] {
+        self.model.feature_keys()
+    }
+
+    /// The box of every query variable in this world.
+    pub fn bounds(&self) -> Bounds {
+        match self.model {
+            WorldModel::Paper => Bounds::default(),
+            WorldModel::Road => Bounds::road(),
+        }
+    }
+
+    /// One step of the dynamics (eq. 17; in the road world, speed kept ≥ 0).
+    #[inline]
+    pub fn step<T: Scalar>(&self, x: &State<T>, u: &Control<T>) -> State<T> {
+        match self.model {
+            WorldModel::Paper => self.dynamics.step(x, u),
+            WorldModel::Road => self.dynamics.step_forward(x, u),
+        }
+    }
+
+    /// The states x₀ … x_T reached by applying `controls` from `x0` (x0 included).
+    pub fn rollout<T: Scalar>(
+        &self,
+        x0: &State<T>,
+        controls: &[Control<T>; HORIZON],
+    ) -> [State<T>; HORIZON + 1] {
+        let mut states = [*x0; HORIZON + 1];
+        for t in 0..HORIZON {
+            states[t + 1] = self.step(&states[t], &controls[t]);
+        }
+        states
+    }
+
+    /// Φ(ξ) of a human trajectory beside the other car's (both x₀ … x_T) (eqs. 3–4).
+    pub fn features<T: Scalar>(
+        &self,
+        human: &[State<T>; HORIZON + 1],
+        other: &[State<T>; HORIZON + 1],
+    ) -> Features<T> {
+        match self.model {
+            WorldModel::Paper => {
+                let f = features::trajectory_features(&self.road, &human[1..], &other[1..]);
+                pad(&f)
+            }
+            WorldModel::Road => pad(&road_features::trajectory_features(
+                &self.road, human, other,
+            )),
+        }
+    }
+
+    /// Φ(ξ) of the human car driving `human_controls` from `human_start` beside the other car's
+    /// states `other` (x₀ … x_T).
     pub fn trajectory_features<T: Scalar>(
         &self,
         human_start: &State<T>,
         human_controls: &[Control<T>; HORIZON],
-        other_states: &[State<T>; HORIZON],
+        other: &[State<T>; HORIZON + 1],
     ) -> Features<T> {
-        let human_states = self.dynamics.rollout(human_start, human_controls);
-        features::trajectory_features(&self.road, &human_states, other_states)
+        self.features(&self.rollout(human_start, human_controls), other)
     }
+}
+
+/// A feature vector of a world with `N` ≤ [`FEATURE_DIM`] features, zero-padded.
+#[inline]
+pub fn pad<T: Scalar, const N: usize>(f: &[T; N]) -> Features<T> {
+    std::array::from_fn(|i| if i < N { f[i] } else { lift::<T>(0.0) })
 }
 
 /// The real part of a scalar (the value without derivatives).

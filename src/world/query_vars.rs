@@ -3,7 +3,7 @@
 
 use super::{
     Bounds, CONTROL_DIM, Control, FEATURE_DIM, Features, HORIZON, STATE_DIM, Scalar, State, World,
-    lift,
+    WorldModel, lift,
 };
 
 /// Number of query variables.
@@ -47,22 +47,39 @@ impl<T: Scalar> QueryVars<T> {
         controls_at(&self.values, CONTROLS_B)
     }
 
+    /// The rollouts (x₀ … x_T) of the other car, A and B.
+    pub fn rollouts(&self, world: &World) -> [[State<T>; HORIZON + 1]; 3] {
+        let start = self.human_start();
+        [
+            world.rollout(&self.other_start(), &self.other_controls()),
+            world.rollout(&start, &self.controls_a()),
+            world.rollout(&start, &self.controls_b()),
+        ]
+    }
+
     /// (Φ(ξ_A), Φ(ξ_B)) over the shared scenario.
     pub fn features(&self, world: &World) -> (Features<T>, Features<T>) {
-        let other = world
-            .dynamics
-            .rollout(&self.other_start(), &self.other_controls());
-        let start = self.human_start();
-        (
-            world.trajectory_features(&start, &self.controls_a(), &other),
-            world.trajectory_features(&start, &self.controls_b(), &other),
-        )
+        let [other, a, b] = self.rollouts(world);
+        (world.features(&a, &other), world.features(&b, &other))
     }
 
     /// ψ = Φ(ξ_A) − Φ(ξ_B) (eq. 7), clipped to norm ≤ 1 (see [`clip_to_unit_ball`]).
     pub fn psi(&self, world: &World) -> Features<T> {
         let (a, b) = self.features(world);
         clip_to_unit_ball(std::array::from_fn(|i| a[i] - b[i]))
+    }
+
+    /// ψ and the penalty of the world's limits ([`super::limits`]; 0 in the paper's world),
+    /// from one rollout of each car.
+    pub fn psi_and_penalty(&self, world: &World) -> (Features<T>, T) {
+        let [other, a, b] = self.rollouts(world);
+        let (fa, fb) = (world.features(&a, &other), world.features(&b, &other));
+        let psi = clip_to_unit_ball(std::array::from_fn(|i| fa[i] - fb[i]));
+        let penalty = match world.model {
+            WorldModel::Paper => lift::<T>(0.0),
+            WorldModel::Road => super::limits::penalty(&other, &a, &b),
+        };
+        (psi, penalty)
     }
 }
 
@@ -106,10 +123,10 @@ impl QueryVars<f64> {
     pub fn bounds(bounds: &Bounds) -> ([f64; QUERY_DIM], [f64; QUERY_DIM]) {
         let mut lo = [0.0; QUERY_DIM];
         let mut hi = [0.0; QUERY_DIM];
-        for at in [HUMAN_START, OTHER_START] {
-            lo[at..at + STATE_DIM].copy_from_slice(&bounds.start_lo);
-            hi[at..at + STATE_DIM].copy_from_slice(&bounds.start_hi);
-        }
+        lo[HUMAN_START..HUMAN_START + STATE_DIM].copy_from_slice(&bounds.start_lo);
+        hi[HUMAN_START..HUMAN_START + STATE_DIM].copy_from_slice(&bounds.start_hi);
+        lo[OTHER_START..OTHER_START + STATE_DIM].copy_from_slice(&bounds.other_start_lo);
+        hi[OTHER_START..OTHER_START + STATE_DIM].copy_from_slice(&bounds.other_start_hi);
         for block in [OTHER_CONTROLS, CONTROLS_A, CONTROLS_B] {
             for t in 0..HORIZON {
                 lo[block + 2 * t..block + 2 * t + 2].copy_from_slice(&bounds.control_lo);
@@ -136,4 +153,4 @@ impl QueryVars<f64> {
 }
 
 /// Dimension check for the feature vector used across the crate.
-const _: () = assert!(FEATURE_DIM == 5 && QUERY_DIM == 38);
+const _: () = assert!(FEATURE_DIM == 6 && QUERY_DIM == 38);

@@ -11,10 +11,9 @@ pub struct Trajectory {
 impl Trajectory {
     /// Roll `controls` out from `start`.
     pub fn rollout(world: &World, start: &State<f64>, controls: &[Control<f64>; HORIZON]) -> Self {
-        let rest = world.dynamics.rollout(start, controls);
-        let mut states = [*start; HORIZON + 1];
-        states[1..].copy_from_slice(&rest);
-        Trajectory { states }
+        Trajectory {
+            states: world.rollout(start, controls),
+        }
     }
 
     /// Largest distance between the two trajectories' positions at equal times.

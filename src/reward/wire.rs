@@ -1,0 +1,89 @@
+//! How weight and feature vectors are written in files: as many numbers as the world has
+//! features. The paper world's vectors (whose sixth entry is always exactly 0) are written with
+//! five, as every journal before the road world was; a vector read with five gets a 0 sixth.
+
+use super::{W_DIM, Weights};
+use serde::de::Error;
+use serde::ser::SerializeSeq;
+use serde::{Deserialize, Deserializer, Serializer};
+
+/// Entries written: 5, unless the sixth is nonzero.
+fn written(w: &Weights) -> usize {
+    if w[5] == 0.0 { 5 } else { W_DIM }
+}
+
+pub fn serialize<S: Serializer>(w: &Weights, s: S) -> Result<S::Ok, S::Error> {
+    let n = written(w);
+    let mut seq = s.serialize_seq(Some(n))?;
+    for x in &w[..n] {
+        seq.serialize_element(x)?;
+    }
+    seq.end()
+}
+
+pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Weights, D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    from_slice(&v).map_err(D::Error::custom)
+}
+
+/// The entries of `w` as written (5 for the paper world's vectors, else 6).
+pub fn shown(w: &Weights) -> &[f64] {
+    &w[..written(w)]
+}
+
+/// 5 or 6 numbers as a weight vector.
+pub fn from_slice(v: &[f64]) -> Result<Weights, String> {
+    if !(5..=W_DIM).contains(&v.len()) {
+        return Err(format!("expected 5 or 6 numbers, got {}", v.len()));
+    }
+    let mut w = [0.0; W_DIM];
+    w[..v.len()].copy_from_slice(v);
+    Ok(w)
+}
+
+/// The same for a list of (vector, answer) pairs (a journal header's reference answers).
+pub mod pairs {
+    use super::super::{Answer, Weights};
+    use serde::ser::SerializeSeq;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    struct Pair(#[serde(with = "super")] Weights, Answer);
+
+    pub fn serialize<S: Serializer>(v: &[(Weights, Answer)], s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(v.len()))?;
+        for (w, a) in v {
+            seq.serialize_element(&Pair(*w, *a))?;
+        }
+        seq.end()
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Vec<(Weights, Answer)>, D::Error> {
+        let v: Vec<Pair> = Vec::deserialize(d)?;
+        Ok(v.into_iter().map(|Pair(w, a)| (w, a)).collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Serialize, serde::Deserialize, PartialEq, Debug)]
+    struct Holder(#[serde(with = "super")] Weights);
+
+    #[test]
+    fn five_for_the_paper_six_for_the_road() {
+        let paper = Holder([0.1, 0.2, 0.3, 0.4, 0.5, 0.0]);
+        let text = serde_json::to_string(&paper).expect("json");
+        assert_eq!(text, "[0.1,0.2,0.3,0.4,0.5]");
+        assert_eq!(serde_json::from_str::<Holder>(&text).expect("back"), paper);
+        let road = Holder([0.1, 0.2, 0.3, 0.4, 0.5, -0.6]);
+        let text = serde_json::to_string(&road).expect("json");
+        assert_eq!(text, "[0.1,0.2,0.3,0.4,0.5,-0.6]");
+        assert_eq!(serde_json::from_str::<Holder>(&text).expect("back"), road);
+        assert!(serde_json::from_str::<Holder>("[1,2,3,4]").is_err());
+        assert!(serde_json::from_str::<Holder>("[1,2,3,4,5,6,7]").is_err());
+    }
+}

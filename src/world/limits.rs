@@ -1,0 +1,89 @@
+//! The road world's limits on a query: what a box cannot say. The other car stays on the road
+//! (its footprint inside the painted edges at every state), the two cars start at least a car
+//! length apart, and the human car's two trajectories stay inside the drawn pane. (Speed ≥ 0 is
+//! kept by the road world's dynamics itself.) The paper's world has none of these.
+//!
+//! Synthesis keeps them by a smooth penalty K·Σ relu(g + margin)² subtracted from the acquisition
+//! (exact gradients through the same dual numbers), and a query is used only if it meets them
+//! exactly ([`is_plausible`]).
+
+use super::road_features::{CAR_LENGTH, CAR_WIDTH};
+use super::{HORIZON, QueryVars, Scalar, State, World, WorldModel, lift, value};
+
+/// Half the width of the drawn pane (the lane plot shows x ∈ [−0.30, 0.30]).
+pub const PANE_HALF_WIDTH: f64 = 0.30;
+/// The human car's centre stays within this of the road's centre line (inside the pane with a
+/// margin).
+pub const HUMAN_LIMIT: f64 = PANE_HALF_WIDTH - 0.03;
+/// The other car's centre stays within this: its footprint inside the painted edges (±0.195).
+pub const OTHER_LIMIT: f64 = 0.195 - CAR_WIDTH / 2.0;
+/// Smallest distance between the two cars' starting centres: one car length.
+pub const START_GAP: f64 = CAR_LENGTH;
+/// Penalty weight K.
+pub const PENALTY: f64 = 1e5;
+/// The penalty aims this far inside each limit, so that optimised queries meet them exactly.
+pub const MARGIN: f64 = 0.005;
+
+fn relu_sq<T: Scalar>(g: T) -> T {
+    if value(g) > 0.0 {
+        g * g
+    } else {
+        lift::<T>(0.0)
+    }
+}
+
+/// K·Σ relu(g + margin)² over the limits, for the rolled-out cars.
+pub fn penalty<T: Scalar>(
+    other: &[State<T>; HORIZON + 1],
+    a: &[State<T>; HORIZON + 1],
+    b: &[State<T>; HORIZON + 1],
+) -> T {
+    let mut sum = lift::<T>(0.0);
+    for s in other {
+        sum += relu_sq(s[0] - lift::<T>(OTHER_LIMIT - MARGIN));
+        sum += relu_sq(-s[0] - lift::<T>(OTHER_LIMIT - MARGIN));
+    }
+    for s in a[1..].iter().chain(&b[1..]) {
+        sum += relu_sq(s[0] - lift::<T>(HUMAN_LIMIT - MARGIN));
+        sum += relu_sq(-s[0] - lift::<T>(HUMAN_LIMIT - MARGIN));
+    }
+    let (dx, dy) = (other[0][0] - a[0][0], other[0][1] - a[0][1]);
+    let gap = (dx * dx + dy * dy + lift::<T>(1e-12)).sqrt();
+    sum += relu_sq(lift::<T>(START_GAP + MARGIN) - gap);
+    sum * PENALTY
+}
+
+/// True when the other car's part of the query (its start and controls, and the start gap) is
+/// plausible in `world`.
+pub fn scenario_is_plausible(world: &World, vars: &QueryVars<f64>) -> bool {
+    if world.model == WorldModel::Paper {
+        return true;
+    }
+    let other = world.rollout(&vars.other_start(), &vars.other_controls());
+    let h = vars.human_start();
+    let gap = ((other[0][0] - h[0]).powi(2) + (other[0][1] - h[1]).powi(2)).sqrt();
+    other
+        .iter()
+        .all(|s| s[0].abs() <= OTHER_LIMIT && s[3] >= 0.0)
+        && gap >= START_GAP
+}
+
+/// True when the human car's trajectory from the query's start under `controls` stays in the pane.
+pub fn human_is_plausible(
+    world: &World,
+    vars: &QueryVars<f64>,
+    controls: &[super::Control<f64>; HORIZON],
+) -> bool {
+    world.model == WorldModel::Paper
+        || world
+            .rollout(&vars.human_start(), controls)
+            .iter()
+            .all(|s| s[0].abs() <= HUMAN_LIMIT && s[3] >= 0.0)
+}
+
+/// True when the whole query meets the world's limits (always, in the paper's world).
+pub fn is_plausible(world: &World, vars: &QueryVars<f64>) -> bool {
+    scenario_is_plausible(world, vars)
+        && human_is_plausible(world, vars, &vars.controls_a())
+        && human_is_plausible(world, vars, &vars.controls_b())
+}

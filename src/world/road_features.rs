@@ -1,0 +1,250 @@
+//! The `road` world's features: what a person sees, in natural units (README, "Worlds").
+//!
+//! Six features; the first five keep the paper's order and names, the sixth lets a reward prefer
+//! a moderate speed. Each is a mean over the trajectory, so a value reads the same whatever the
+//! horizon. Time steps t = 1..T are the states after each control; collision also looks at the
+//! motion *between* states, from x₀ on.
+//!
+//! 1. road boundary: mean of s·softplus((|x| + W/2 − E)/s) / LANE_WIDTH over both sides, the
+//!    car's outer side beyond the painted edge E = 0.195, in lane widths, smoothed over s = 0.02.
+//!    It grows without bound off the road and is never less off the road than on the edge.
+//! 2. lanes: mean of Σ_lanes exp(−(x − c)²/2σ²), σ = 0.0325 (the paper's lane Gaussian).
+//! 3. speed: mean v (road units per second; 1 is the top speed, u₂ = 1 against friction 1).
+//! 4. heading: −mean (1 − sin θ) / (1 − cos 30°): 0 along the road, −1 when 30° off on average.
+//! 5. collision: exp(−q*/2), q* a soft minimum over the steps of the closest approach within each
+//!    step, q = (along/L)² + (across/W)², measured in the other car's frame; q = 1 is contact of
+//!    two L × W footprints (L = 0.15, W = 0.075), passing through gives q* = 0, i.e. 1.
+//! 6. speed deviation: mean ((v − 0.5)/0.5)²: 0 at a moderate 0.5, 1 stopped or at top speed.
+
+use super::{HORIZON, Road, Scalar, State, lift, value};
+
+/// Number of features of the road world.
+pub const ROAD_FEATURES: usize = 6;
+
+/// Feature names, in order.
+pub const ROAD_FEATURE_NAMES: [&str; ROAD_FEATURES] = [
+    "road boundary",
+    "lanes",
+    "speed",
+    "heading",
+    "collision",
+    "speed deviation",
+];
+
+/// Short names (file keys).
+pub const ROAD_FEATURE_KEYS: [&str; ROAD_FEATURES] = [
+    "road_boundary",
+    "lanes",
+    "speed",
+    "heading",
+    "collision",
+    "speed_deviation",
+];
+
+/// Car length (road units): the original's sprite length (visual.py `CAR_SCALE`).
+pub const CAR_LENGTH: f64 = 0.15;
+/// Car width: not defined by the paper; half the length (drivepref's choice, drawn the same).
+pub const CAR_WIDTH: f64 = 0.075;
+/// Smoothing scale of the road-edge softplus.
+pub const EDGE_SMOOTHING: f64 = 0.02;
+/// The moderate speed of the speed-deviation feature (half the top speed).
+pub const MODERATE_SPEED: f64 = 0.5;
+/// Heading angle that costs 1 on average (30°).
+pub const HEADING_UNIT_RAD: f64 = std::f64::consts::PI / 6.0;
+/// Temperature of the soft minimum over the steps' closest approaches (in q units).
+pub const COLLISION_SOFTMIN: f64 = 0.25;
+
+/// log(1 + eˣ), stable for either sign.
+#[inline]
+pub fn softplus<T: Scalar>(x: T) -> T {
+    if value(x) > 0.0 {
+        x + (-x).exp().ln_1p()
+    } else {
+        x.exp().ln_1p()
+    }
+}
+
+/// How far the car's outer side is beyond the painted edges, smoothed, in road units.
+#[inline]
+pub fn beyond_edge<T: Scalar>(road: &Road, x: T) -> T {
+    let [lo, hi] = road.painted_edges();
+    let half = lift::<T>(CAR_WIDTH / 2.0);
+    let s = EDGE_SMOOTHING;
+    let right = softplus((x + half - lift::<T>(hi)) * (1.0 / s)) * s;
+    let left = softplus((lift::<T>(lo) - x + half) * (1.0 / s)) * s;
+    right + left
+}
+
+/// q of the closest approach of the two cars during one step, both moving linearly from their
+/// states at t to those at t + 1, in the other car's frame at t (semi-axes L along, W across).
+pub fn closest_approach<T: Scalar>(
+    h0: &State<T>,
+    h1: &State<T>,
+    o0: &State<T>,
+    o1: &State<T>,
+) -> T {
+    let (sin, cos) = o0[2].sin_cos();
+    let frame = |h: &State<T>, o: &State<T>| {
+        let (dx, dy) = (o[0] - h[0], o[1] - h[1]);
+        (
+            (dx * cos + dy * sin) * (1.0 / CAR_LENGTH),
+            (dy * cos - dx * sin) * (1.0 / CAR_WIDTH),
+        )
+    };
+    let (a0, c0) = frame(h0, o0);
+    let (a1, c1) = frame(h1, o1);
+    let (da, dc) = (a1 - a0, c1 - c0);
+    let len2 = da * da + dc * dc;
+    let s = if value(len2) < 1e-18 {
+        lift::<T>(0.0)
+    } else {
+        let s = -(a0 * da + c0 * dc) / len2;
+        if value(s) <= 0.0 {
+            lift::<T>(0.0)
+        } else if value(s) >= 1.0 {
+            lift::<T>(1.0)
+        } else {
+            s
+        }
+    };
+    let (a, c) = (a0 + da * s, c0 + dc * s);
+    a * a + c * c
+}
+
+/// Soft minimum q_k − τ·ln Σ exp(−(q_t − q_k)/τ), k the smallest (exact and smooth).
+pub fn soft_min<T: Scalar>(q: &[T], tau: f64) -> T {
+    let k = (0..q.len())
+        .min_by(|&i, &j| value(q[i]).total_cmp(&value(q[j])))
+        .unwrap_or(0);
+    let mut sum = lift::<T>(0.0);
+    for qt in q {
+        sum += ((q[k] - *qt) * (1.0 / tau)).exp();
+    }
+    q[k] - sum.ln() * tau
+}
+
+/// Φ of the human trajectory `human` (x₀ … x_T) beside the other car's `other` (x₀ … x_T).
+pub fn trajectory_features<T: Scalar>(
+    road: &Road,
+    human: &[State<T>; HORIZON + 1],
+    other: &[State<T>; HORIZON + 1],
+) -> [T; ROAD_FEATURES] {
+    let zero = lift::<T>(0.0);
+    let (mut edge, mut lanes, mut speed, mut heading, mut deviation) =
+        (zero, zero, zero, zero, zero);
+    let inv_sigma2 = -0.5 / (road.sigma * road.sigma);
+    for h in &human[1..] {
+        let x = h[0];
+        edge += beyond_edge(road, x);
+        for c in road.lane_centres {
+            let d = x - lift::<T>(c);
+            lanes += (d * d * inv_sigma2).exp();
+        }
+        speed += h[3];
+        heading += lift::<T>(1.0) - h[2].sin();
+        let dv = (h[3] - lift::<T>(MODERATE_SPEED)) * (1.0 / MODERATE_SPEED);
+        deviation += dv * dv;
+    }
+    let q: [T; HORIZON] = std::array::from_fn(|t| {
+        closest_approach(&human[t], &human[t + 1], &other[t], &other[t + 1])
+    });
+    let collision = (soft_min(&q, COLLISION_SOFTMIN) * -0.5).exp();
+    let n = 1.0 / HORIZON as f64;
+    [
+        edge * (n / super::road::LANE_WIDTH),
+        lanes * n,
+        speed * n,
+        heading * (-n / (1.0 - HEADING_UNIT_RAD.cos())),
+        collision,
+        deviation * n,
+    ]
+}
+
+/// Smallest distance between the two cars' centres over the continuous motion (for checks and
+/// teachers; straight-line motion between states).
+pub fn min_centre_distance(human: &[State<f64>], other: &[State<f64>]) -> f64 {
+    let mut best = f64::INFINITY;
+    for t in 0..human.len().min(other.len()).saturating_sub(1) {
+        let d0 = [other[t][0] - human[t][0], other[t][1] - human[t][1]];
+        let d1 = [
+            other[t + 1][0] - human[t + 1][0],
+            other[t + 1][1] - human[t + 1][1],
+        ];
+        let dd = [d1[0] - d0[0], d1[1] - d0[1]];
+        let len2 = dd[0] * dd[0] + dd[1] * dd[1];
+        let s = if len2 < 1e-18 {
+            0.0
+        } else {
+            (-(d0[0] * dd[0] + d0[1] * dd[1]) / len2).clamp(0.0, 1.0)
+        };
+        let p = [d0[0] + s * dd[0], d0[1] + s * dd[1]];
+        best = best.min((p[0] * p[0] + p[1] * p[1]).sqrt());
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn straight(x: f64, y0: f64, v: f64) -> [State<f64>; HORIZON + 1] {
+        std::array::from_fn(|t| [x, y0 + 0.2 * v * t as f64, FRAC_PI_2, v])
+    }
+
+    #[test]
+    fn road_edge_grows_beyond_the_edge_and_never_falls_off_it() {
+        let road = Road::default();
+        let mut last = 0.0;
+        for i in 0..200 {
+            let x = i as f64 * 0.005;
+            let b = beyond_edge(&road, x);
+            assert!(b >= last - 1e-15, "not monotone at {x}");
+            last = b;
+        }
+        // Far beyond: about the distance itself.
+        let far = beyond_edge(&road, 0.6);
+        assert!((far - (0.6 + CAR_WIDTH / 2.0 - 0.195)).abs() < 1e-6);
+        // Symmetric.
+        assert!((beyond_edge(&road, -0.3f64) - beyond_edge(&road, 0.3f64)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn collision_sees_passing_through_between_states() {
+        let road = Road::default();
+        // The human drives fast up the middle lane; the other car sits still just ahead, so that
+        // no sampled state is near it but the motion passes through it.
+        let human: [State<f64>; HORIZON + 1] =
+            std::array::from_fn(|t| [0.0, 0.4 * t as f64, FRAC_PI_2, 2.0]);
+        let other = [[0.0, 0.6, FRAC_PI_2, 0.0]; HORIZON + 1];
+        let f = trajectory_features(&road, &human, &other);
+        assert!(f[4] > 0.9, "{}", f[4]);
+        // Beside it in the next lane, the same motion is far from contact.
+        let beside: [State<f64>; HORIZON + 1] =
+            std::array::from_fn(|t| [0.13, 0.4 * t as f64, FRAC_PI_2, 2.0]);
+        let g = trajectory_features(&road, &beside, &other);
+        assert!(g[4] < 0.3, "{}", g[4]);
+        assert!(min_centre_distance(&human, &other) < 1e-9);
+        assert!((min_centre_distance(&beside, &other) - 0.13).abs() < 1e-9);
+    }
+
+    #[test]
+    fn features_by_hand_on_a_lane_centre() {
+        let road = Road::default();
+        let h = straight(0.0, 0.0, 0.5);
+        let o = straight(0.13, 5.0, 0.5);
+        let f = trajectory_features(&road, &h, &o);
+        let c2 = 1.0 / (2.0 * 0.0325f64.powi(2));
+        assert!((f[1] - (1.0 + 2.0 * (-c2 * 0.13f64.powi(2)).exp())).abs() < 1e-12);
+        assert!((f[2] - 0.5).abs() < 1e-12);
+        assert!(f[3].abs() < 1e-12);
+        assert!(f[4] < 1e-6);
+        assert!(f[5].abs() < 1e-12);
+        // Car side 0.1575 from the centre, 0.0375 inside the edge: a small smoothed value.
+        let inside = 0.02 * (1.0f64 + (-(0.195 - 0.0375) / 0.02f64).exp()).ln();
+        assert!(f[0] > 0.0 && f[0] < 2.0 * inside / 0.13 + 1e-3);
+        // Speed deviation: stopped or at top speed costs 1.
+        let stopped = trajectory_features(&road, &straight(0.0, 0.0, 0.0), &o);
+        assert!((stopped[5] - 1.0).abs() < 1e-12);
+    }
+}
