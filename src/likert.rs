@@ -186,4 +186,41 @@ mod tests {
             .count();
         assert!(visible >= 7, "{visible} of 10");
     }
+
+    #[test]
+    fn the_truth_drives_best_in_every_scenario() {
+        // The Likert phase with the ideal teacher's w_true as w*: in each of the 10 scenarios,
+        // w*'s trajectory has the highest true reward of the three conditions.
+        for world in [World::road(), World::paper()] {
+            let w = crate::config::default_w_true(world.model);
+            let n = norm(&w);
+            let w = w.map(|x| x / n);
+            let scenarios = builtin_scenarios();
+            let settings = crate::query::SynthesisConfig::default().planner;
+            let items = build_items(&world, &world.bounds(), &scenarios, &w, 7, &settings);
+            for sc in &scenarios {
+                let reward = |c: Condition| {
+                    let item = items
+                        .iter()
+                        .find(|i| i.scenario.name == sc.name && i.condition == c)
+                        .expect("item");
+                    crate::world::features::reward(
+                        &w,
+                        &world.features(&item.human.states, &item.other.states),
+                    )
+                };
+                let best = reward(Condition::Learned);
+                for c in [Condition::Slight, Condition::Large] {
+                    assert!(
+                        best >= reward(c) - 1e-9,
+                        "{} world, {}: w* {best} < {} {}",
+                        world.model.name(),
+                        sc.name,
+                        c.name(),
+                        reward(c)
+                    );
+                }
+            }
+        }
+    }
 }

@@ -13,12 +13,12 @@ fn read_csv(path: &Path) -> BTreeMap<(String, usize), Vec<f64>> {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("method,run,seed,query,m,setting,teacher,space")
+        Some("method,run,seed,query,m,setting,teacher,space,rel,rel_min")
     );
     let mut out: BTreeMap<(String, usize), Vec<f64>> = BTreeMap::new();
     for line in lines {
         let f: Vec<&str> = line.split(',').collect();
-        assert_eq!(f.len(), 8, "{line}");
+        assert_eq!(f.len(), 10, "{line}");
         let run: usize = f[1].parse().expect("run");
         let seed: u64 = f[2].parse().expect("seed");
         assert_eq!(
@@ -29,6 +29,13 @@ fn read_csv(path: &Path) -> BTreeMap<(String, usize), Vec<f64>> {
         let query: usize = f[3].parse().expect("query");
         let m: f64 = f[4].parse().expect("m");
         assert!((-1.0..=1.0).contains(&m));
+        // Relative reward where measured: every 10th answer and the checkpoints (5 here).
+        let measured = query % 10 == 0 || query == 5;
+        assert_eq!(!f[8].is_empty(), measured, "{line}");
+        if measured {
+            let (rel, min): (f64, f64) = (f[8].parse().expect("rel"), f[9].parse().expect("min"));
+            assert!(min <= rel + 1e-12 && rel <= 1.0 + 1e-6, "{line}");
+        }
         let v = out.entry((f[0].to_string(), run)).or_default();
         assert_eq!(query, v.len() + 1, "queries in order: {line}");
         v.push(m);
@@ -128,6 +135,10 @@ fn tiny_experiment_writes_every_file_and_its_t_test_is_right() {
     );
     assert!(summary.contains("the machine has"));
     assert!(summary.contains("| paper | ideal | active | 2 | 0.0 % |"));
+    assert!(
+        summary.contains("## Relative reward after 5 and 10 answers"),
+        "{summary}"
+    );
 
     // The figures: valid SVG, axes labelled, one line and one legend entry per method.
     let (texts, lines) = svg_texts(&out.join("convergence.svg"));
@@ -137,6 +148,7 @@ fn tiny_experiment_writes_every_file_and_its_t_test_is_right() {
         "active (2 runs)",
         "non-active (2 runs)",
         "m after 10 queries",
+        "relative reward",
     ] {
         assert!(texts.iter().any(|t| t == want), "{want} in {texts:?}");
     }
@@ -175,9 +187,10 @@ fn abstract_queries_add_feature_space_arms() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let csv = std::fs::read_to_string(out.join("m.csv")).expect("m.csv");
-    assert_eq!(csv.lines().filter(|l| l.ends_with(",features")).count(), 10);
+    let space = |l: &str| l.split(',').nth(7).unwrap_or("").to_string();
+    assert_eq!(csv.lines().filter(|l| space(l) == "features").count(), 10);
     assert_eq!(
-        csv.lines().filter(|l| l.ends_with(",trajectories")).count(),
+        csv.lines().filter(|l| space(l) == "trajectories").count(),
         10
     );
     let (texts, _) = svg_texts(&out.join("convergence.svg"));

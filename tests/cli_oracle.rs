@@ -32,11 +32,14 @@ fn prints_one_line_per_query_and_the_final_line() {
     assert_eq!(fields[0], "final:");
     assert_eq!(fields[1], "method=active");
     assert_eq!(fields[2], "queries=6");
-    for (f, key) in fields[3..].iter().zip(["m=", "median_ms=", "p95_ms="]) {
+    for (f, key) in fields[3..]
+        .iter()
+        .zip(["m=", "rel=", "rel_min=", "median_ms=", "p95_ms="])
+    {
         let v = f.strip_prefix(key).expect(key);
         assert!(v.parse::<f64>().is_ok(), "{last}");
     }
-    assert_eq!(fields.len(), 6, "{last}");
+    assert_eq!(fields.len(), 8, "{last}");
 }
 
 #[test]
@@ -87,8 +90,14 @@ fn json_lines_with_a_summary() {
         assert_eq!(r["query"], k + 1);
         assert!(r["m"].is_f64() && r["ms"].is_f64());
         assert!(r["answer"] == "A" || r["answer"] == "B");
-        assert_eq!(r["psi"].as_array().map(Vec::len), Some(5));
+        // The road world's six features (the sixth written unless exactly 0).
+        let n = r["psi"].as_array().map(Vec::len);
+        assert!(n == Some(6) || n == Some(5), "{r}");
     }
+    assert!(
+        rows[3]["relative_reward"].is_f64(),
+        "measured after the last answer"
+    );
     let s = &rows[4]["summary"];
     assert_eq!(s["method"], "non-synthesis");
     assert_eq!(s["queries"], 4);
@@ -168,7 +177,12 @@ fn missing_config_file() {
 #[test]
 fn malformed_w_true_and_teacher() {
     for (flag, value, says) in [
-        ("--w-true", "1,2,3", "expected 5"),
+        ("--w-true", "1,2,3", "expected 6"),
+        (
+            "--w-true",
+            "1,2,3,4,5",
+            "needs 6 weights for world.model = \"road\"",
+        ),
         ("--w-true", "0,0,x,0,1", "`x` is not a number"),
         ("--w-true", "0,0,0,0,0", "all be zero"),
         ("--teacher", "flip:1.5", "outside [0, 1]"),
@@ -183,7 +197,17 @@ fn malformed_w_true_and_teacher() {
 
 #[test]
 fn negative_w_true_is_a_value_not_a_flag() {
-    let o = run(&["oracle", "--queries", "2", "--w-true", "-1,0,0,1,0"]);
+    let o = run(&["oracle", "--queries", "2", "--w-true", "-1,0,0,1,0,0"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&[
+        "oracle",
+        "--queries",
+        "2",
+        "--preset",
+        "paper",
+        "--w-true",
+        "-1,0,0,1,0",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 

@@ -1,39 +1,75 @@
-//! The claims of "Asking fewer questions", through the real binary: with the defaults, the ideal
-//! teacher gets m ≥ 0.90 after 20 answers (the paper's method: ≈ 0.34), and 10 % flipped answers
-//! still give m ≥ 0.85 after 50 answers, over seeds 1..10; the paper preset is slower.
+//! The claims of "Asking fewer questions", through the real binary, in the default `road` world
+//! with its default w_true, over seeds 1..10: the ideal teacher gets mean m ≥ 0.95 and mean
+//! relative reward ≥ 0.95 after 20 answers, and no (seed, scenario) below 0.8 after 50; the same
+//! with 10 % of answers flipped after 50. The paper preset is far slower.
 
 mod common;
 use common::*;
 
-fn mean_over_seeds(extra: &[&str], queries: usize) -> (f64, Vec<f64>) {
+struct Seeds {
+    m: Vec<f64>,
+    rel: Vec<f64>,
+    rel_min: Vec<f64>,
+}
+
+fn over_seeds(extra: &[&str], queries: usize) -> Seeds {
     let q = queries.to_string();
-    let ms: Vec<f64> = (1..=10)
-        .map(|seed| {
-            let s = seed.to_string();
-            let mut args = vec!["oracle", "--queries", &q, "--seed", &s];
-            args.extend_from_slice(extra);
-            final_m(&args)
-        })
-        .collect();
-    (ms.iter().sum::<f64>() / ms.len() as f64, ms)
+    let mut s = Seeds {
+        m: Vec::new(),
+        rel: Vec::new(),
+        rel_min: Vec::new(),
+    };
+    for seed in 1..=10 {
+        let seed = seed.to_string();
+        let mut args = vec!["oracle", "--queries", &q, "--seed", &seed];
+        args.extend_from_slice(extra);
+        let f = final_fields(&args);
+        s.m.push(f["m"]);
+        s.rel.push(f["rel"]);
+        s.rel_min.push(f["rel_min"]);
+    }
+    s
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn lowest(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 #[test]
 fn twenty_answers_are_enough_for_a_consistent_person() {
-    let (m, per_seed) = mean_over_seeds(&[], 20);
+    let s = over_seeds(&[], 20);
+    assert!(mean(&s.m) >= 0.95, "ideal, 20 answers: m {:?}", s.m);
+    assert!(mean(&s.rel) >= 0.95, "ideal, 20 answers: rel {:?}", s.rel);
+    let s = over_seeds(&[], 50);
     assert!(
-        m >= 0.90,
-        "default, ideal, 20 answers: mean m = {m:.4} ({per_seed:?})"
+        lowest(&s.rel_min) >= 0.8,
+        "ideal, 50 answers: rel_min {:?}",
+        s.rel_min
     );
-    let (paper, _) = mean_over_seeds(&["--preset", "paper"], 20);
-    assert!(paper < 0.5, "the paper's method is far slower: {paper:.4}");
+    let paper = over_seeds(&["--preset", "paper"], 20);
+    assert!(
+        mean(&paper.m) < 0.5,
+        "the paper's method is far slower: {:?}",
+        paper.m
+    );
 }
 
 #[test]
 fn ten_percent_flipped_answers_do_not_derail_it() {
-    let (m, per_seed) = mean_over_seeds(&["--teacher", "flip:0.1"], 50);
+    let s = over_seeds(&["--teacher", "flip:0.1"], 50);
+    assert!(mean(&s.m) >= 0.95, "flip:0.1, 50 answers: m {:?}", s.m);
     assert!(
-        m >= 0.85,
-        "default, flip:0.1, 50 answers: mean m = {m:.4} ({per_seed:?})"
+        mean(&s.rel) >= 0.95,
+        "flip:0.1, 50 answers: rel {:?}",
+        s.rel
+    );
+    assert!(
+        lowest(&s.rel_min) >= 0.8,
+        "flip:0.1, 50 answers: rel_min {:?}",
+        s.rel_min
     );
 }

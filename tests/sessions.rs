@@ -275,7 +275,7 @@ fn bad_journal_files_are_refused_with_path_and_line() {
         ),
         (
             "future",
-            format!("{}\n", header.replacen("\"format\":1", "\"format\":99", 1)),
+            format!("{}\n", header.replacen("\"format\":2", "\"format\":99", 1)),
             Some(1),
             "newer",
         ),

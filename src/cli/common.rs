@@ -100,13 +100,25 @@ pub fn resolve(
     }
     if let Some(w) = &oracle.w_true {
         let as_file = std::path::Path::new(w);
-        let w = if as_file.is_file() {
+        // As many weights as given (5 or 6): the count is checked against the world.
+        let (w, given) = if as_file.is_file() {
             weights_from_export(as_file)
         } else {
-            parse_weights(w)
+            parse_weights(w).map(|v| (v, w.split(',').count()))
         }
         .map_err(|e| InputError::flag("--w-true", e))?;
-        cfg.oracle.w_true = w.to_vec();
+        let d = drivepref::world::WorldModel::parse(&cfg.world.model)
+            .map_or(given, |m| m.feature_count());
+        if given != d {
+            return Err(InputError::flag(
+                "--w-true",
+                format!(
+                    "needs {d} weights for world.model = \"{}\", got {given}",
+                    cfg.world.model
+                ),
+            ));
+        }
+        cfg.oracle.w_true = w[..given].to_vec();
     }
     cfg.validate("command line", "")
 }
@@ -151,8 +163,11 @@ pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, In
     })
 }
 
-/// `--w-true` given as a file written by `drivepref export` (TOML or JSON).
-pub fn weights_from_export(path: &std::path::Path) -> Result<drivepref::reward::Weights, String> {
+/// `--w-true` given as a file written by `drivepref export` (TOML or JSON): the weights and how
+/// many the file holds.
+pub fn weights_from_export(
+    path: &std::path::Path,
+) -> Result<(drivepref::reward::Weights, usize), String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let export: drivepref::session::export::Export = if text.trim_start().starts_with('{') {
@@ -160,7 +175,7 @@ pub fn weights_from_export(path: &std::path::Path) -> Result<drivepref::reward::
     } else {
         toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?
     };
-    drivepref::config::normalized(&export.w_true)
+    drivepref::config::normalized(&export.w_true).map(|w| (w, export.w_true.len()))
 }
 
 /// A journal read and rebuilt (not opened for writing).

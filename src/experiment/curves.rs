@@ -12,6 +12,9 @@ pub struct Curve {
     /// mean[q-1], sd[q-1]: m after answer q.
     pub mean: Vec<f64>,
     pub sd: Vec<f64>,
+    /// Relative reward after answer q where every run measured it: (mean over runs of the
+    /// scenarios' mean, sd of it, smallest scenario value in any run).
+    pub relative: Vec<Option<(f64, f64, f64)>>,
 }
 
 /// The results of one arm.
@@ -38,11 +41,24 @@ pub fn curves(plan: &Plan, outcome: &Outcome) -> Vec<Curve> {
                     mean_sd(&at)
                 })
                 .unzip();
+            let relative = (0..plan.queries)
+                .map(|q| {
+                    let at: Option<Vec<(f64, f64)>> = of_arm
+                        .iter()
+                        .map(|r| r.relative.get(q).copied().flatten())
+                        .collect();
+                    let at = at.filter(|a| !a.is_empty())?;
+                    let means: Vec<f64> = at.iter().map(|p| p.0).collect();
+                    let (m, sd) = mean_sd(&means);
+                    Some((m, sd, at.iter().map(|p| p.1).fold(f64::INFINITY, f64::min)))
+                })
+                .collect();
             Curve {
                 arm,
                 runs,
                 mean,
                 sd,
+                relative,
             }
         })
         .collect()

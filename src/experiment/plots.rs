@@ -76,11 +76,14 @@ pub fn convergence_svg(plan: &Plan, curves: &[Curve]) -> Result<String, PlotErro
     let e = err("convergence.svg");
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1400, 560)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1400, 1000)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
-        let (left, right) = root.split_horizontally(860);
+        let (top, bottom) = root.split_vertically(560);
+        let (left, right) = top.split_horizontally(860);
         draw_lines(&left, plan, curves).map_err(|x| e(x.to_string()))?;
         draw_bars(&right, plan, curves).map_err(|x| e(x.to_string()))?;
+        let (rel, _) = bottom.split_horizontally(860);
+        draw_relative(&rel, plan, curves).map_err(|x| e(x.to_string()))?;
         root.present().map_err(|x| e(x.to_string()))?;
     }
     Ok(svg)
@@ -130,6 +133,70 @@ fn draw_lines(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curv
                 color.stroke_width(2),
             ))?
             .label(name)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// The second panel: relative reward of the posterior mean where it was measured.
+fn draw_relative(
+    area: &DrawingArea<SVGBackend, Shift>,
+    plan: &Plan,
+    curves: &[Curve],
+) -> DrawResult {
+    let arms: Vec<&Curve> = curves
+        .iter()
+        .filter(|c| plan.arms[c.arm].space() == QuerySpace::Trajectories && c.runs > 0)
+        .collect();
+    let points = |c: &Curve| -> Vec<(f64, f64, f64)> {
+        c.relative
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| r.map(|(m, sd, _)| ((i + 1) as f64, m, sd)))
+            .collect()
+    };
+    let lowest = arms
+        .iter()
+        .flat_map(|c| points(c))
+        .map(|p| p.1 - p.2)
+        .fold(0.0f64, f64::min)
+        .max(-1.0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            "Relative reward of the posterior mean (mean ± 1 sd over runs; 1 = drives as w_true)",
+            ("sans-serif", 20),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0f64..plan.queries as f64, lowest..1.05f64)?;
+    chart
+        .configure_mesh()
+        .x_desc("queries answered")
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_desc("relative reward")
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    for c in &arms {
+        let color = color_of(plan, c.arm);
+        let p = points(c);
+        chart.draw_series(p.iter().map(|&(x, m, sd)| {
+            PathElement::new(vec![(x, m - sd), (x, (m + sd).min(1.05))], color.mix(0.5))
+        }))?;
+        chart
+            .draw_series(LineSeries::new(
+                p.iter().map(|&(x, m, _)| (x, m)),
+                color.stroke_width(2),
+            ))?
+            .label(label(plan, c.arm))
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });

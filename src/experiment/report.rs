@@ -20,16 +20,24 @@ pub struct Meta {
     pub cores: usize,
 }
 
-/// `m.csv`: `method,run,seed,query,m,setting,teacher,space`, one row per finished run and query
-/// (m after that answer; run is 1-based).
+/// `m.csv`: `method,run,seed,query,m,setting,teacher,space,rel,rel_min`, one row per finished
+/// run and query (m after that answer; run is 1-based; relative reward, mean and minimum over the
+/// scenarios, where it was measured, else empty).
 pub fn write_csv(plan: &Plan, outcome: &Outcome, out: &mut impl Write) -> io::Result<()> {
-    writeln!(out, "method,run,seed,query,m,setting,teacher,space")?;
+    writeln!(
+        out,
+        "method,run,seed,query,m,setting,teacher,space,rel,rel_min"
+    )?;
     for r in &outcome.results {
         let arm = &plan.arms[r.arm];
         for (q, m) in r.m.iter().enumerate() {
+            let (rel, rel_min) = match r.relative.get(q).copied().flatten() {
+                Some((mean, min)) => (format!("{mean:.6}"), format!("{min:.6}")),
+                None => (String::new(), String::new()),
+            };
             writeln!(
                 out,
-                "{},{},{},{},{:.6},{},{},{}",
+                "{},{},{},{},{:.6},{},{},{},{rel},{rel_min}",
                 arm.method().name(),
                 r.run + 1,
                 r.seed,
@@ -258,6 +266,49 @@ pub fn summary(
             .map(|r| worst_fall(&r.m, fall_from))
             .fold(f64::NAN, f64::max);
         let _ = writeln!(s, " {worst:.3} |");
+    }
+
+    let _ = writeln!(
+        s,
+        "\n## Relative reward after {} answers (mean ± sd over runs; min over runs and \
+         scenarios)\n",
+        join_and(&cps.iter().map(|c| c.to_string()).collect::<Vec<_>>())
+    );
+    let _ = writeln!(
+        s,
+        "r = (R_true(ξ_ŵ) − R_true(ξ_worst)) / (R_true(ξ_true) − R_true(ξ_worst)) in each of \
+         the 10 scenarios, ŵ the posterior mean, ξ_worst planned for −w_true, every trajectory \
+         by the robust planner (Wilde & Alonso-Mora, 2022): 1 drives as well as the truth.\n"
+    );
+    let _ = write!(s, "| setting | teacher | method |");
+    for c in &cps {
+        let _ = write!(s, " {c} |");
+    }
+    let _ = write!(s, "\n| --- | --- | --- |");
+    for _ in &cps {
+        let _ = write!(s, " --- |");
+    }
+    let _ = writeln!(s);
+    for c in curves {
+        let a = &plan.arms[c.arm];
+        let _ = write!(
+            s,
+            "| {} | {} | {} |",
+            a.setting,
+            a.teacher,
+            a.method_label()
+        );
+        for &q in &cps {
+            match c.relative.get(q - 1).copied().flatten() {
+                Some((m, sd, min)) => {
+                    let _ = write!(s, " {m:.3} ± {sd:.3} (min {min:.3}) |");
+                }
+                None => {
+                    let _ = write!(s, " — |");
+                }
+            }
+        }
+        let _ = writeln!(s);
     }
 
     let comps = comparisons(plan);

@@ -69,3 +69,18 @@ pub fn final_m(args: &[&str]) -> f64 {
         .and_then(|v| v.parse().ok())
         .unwrap_or_else(|| panic!("no m in `{last}`"))
 }
+
+/// The `key=value` numbers of the `final:` line of a `drivepref oracle` run with `args`.
+pub fn final_fields(args: &[&str]) -> std::collections::HashMap<String, f64> {
+    let o = run(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    let out = stdout(&o);
+    let last = out.lines().last().expect("final line").to_string();
+    assert!(last.starts_with("final:"), "{last}");
+    last.split_whitespace()
+        .filter_map(|f| {
+            let (k, v) = f.split_once('=')?;
+            Some((k.to_string(), v.parse().ok()?))
+        })
+        .collect()
+}
