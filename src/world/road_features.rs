@@ -6,7 +6,7 @@
 //! motion *between* states, from x₀ on.
 //!
 //! 1. road boundary: mean of s·softplus((|x| + W/2 − E)/s) / LANE_WIDTH over both sides, the
-//!    car's outer side beyond the painted edge E = 0.195, in lane widths, smoothed over s = 0.02.
+//!    car's outer side beyond the painted edge E = 0.195, in lane widths, smoothed over s = 0.04.
 //!    It grows without bound off the road and is never less off the road than on the edge.
 //! 2. lanes: mean of Σ_lanes exp(−(x − c)²/2σ²), σ = 0.0325 (the paper's lane Gaussian).
 //! 3. speed: mean v (road units per second; 1 is the top speed, u₂ = 1 against friction 1).
@@ -46,7 +46,7 @@ pub const CAR_LENGTH: f64 = 0.15;
 /// Car width: not defined by the paper; half the length (drivepref's choice, drawn the same).
 pub const CAR_WIDTH: f64 = 0.075;
 /// Smoothing scale of the road-edge softplus.
-pub const EDGE_SMOOTHING: f64 = 0.02;
+pub const EDGE_SMOOTHING: f64 = 0.04;
 /// The moderate speed of the speed-deviation feature (half the top speed).
 pub const MODERATE_SPEED: f64 = 0.5;
 /// Heading angle that costs 1 on average (30°).
@@ -241,7 +241,8 @@ mod tests {
         assert!(f[4] < 1e-6);
         assert!(f[5].abs() < 1e-12);
         // Car side 0.1575 from the centre, 0.0375 inside the edge: a small smoothed value.
-        let inside = 0.02 * (1.0f64 + (-(0.195 - 0.0375) / 0.02f64).exp()).ln();
+        let s = EDGE_SMOOTHING;
+        let inside = s * (1.0f64 + (-(0.195 - 0.0375) / s).exp()).ln();
         assert!(f[0] > 0.0 && f[0] < 2.0 * inside / 0.13 + 1e-3);
         // Speed deviation: stopped or at top speed costs 1.
         let stopped = trajectory_features(&road, &straight(0.0, 0.0, 0.0), &o);
