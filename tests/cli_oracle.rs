@@ -215,7 +215,7 @@ fn negative_w_true_is_a_value_not_a_flag() {
 fn answer_model_settings_that_do_not_fit_are_refused_with_line_and_key() {
     for (from, to, needle, key) in [
         (
-            "lapse = 0.1",
+            "lapse = 0.05",
             "lapse = 1.0",
             "lapse = 1.0",
             "posterior.lapse",

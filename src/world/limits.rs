@@ -17,8 +17,12 @@ pub const PANE_HALF_WIDTH: f64 = 0.30;
 pub const HUMAN_LIMIT: f64 = PANE_HALF_WIDTH - 0.03;
 /// The other car's centre stays within this: its footprint inside the painted edges (±0.195).
 pub const OTHER_LIMIT: f64 = 0.195 - CAR_WIDTH / 2.0;
-/// Smallest distance between the two cars' starting centres: one car length.
-pub const START_GAP: f64 = CAR_LENGTH;
+/// Smallest distance between the two cars' starting centres: the diagonal of a footprint
+/// (√(L² + W²) = 0.1677, rounded up; more than a car length), so that two footprints cannot overlap at the
+/// start whatever their headings.
+pub const START_GAP: f64 = 0.168;
+
+const _: () = assert!(START_GAP * START_GAP >= CAR_LENGTH * CAR_LENGTH + CAR_WIDTH * CAR_WIDTH);
 /// Penalty weight K.
 pub const PENALTY: f64 = 1e5;
 /// The penalty aims this far inside each limit, so that optimised queries meet them exactly.
