@@ -88,13 +88,13 @@ pub struct PosteriorSection {
 
 impl Default for PosteriorSection {
     /// drivepref's defaults, the best combination measured (README, "Asking fewer questions"):
-    /// the logistic model (eq. 8) with β = 50, ties with δ = 1, a 5 % lapse (re-measured in the road
+    /// the logistic model (eq. 8) with β = 70, ties with δ = 1, a 5 % lapse (re-measured in the road
     /// world; README, "Asking fewer questions"), and a shorter
     /// chain (M = 1000, thin 5, burn-in 500), which information gain needs no more than.
     fn default() -> Self {
         PosteriorSection {
             update: UpdateRule::Logistic.name().into(),
-            beta: 50.0,
+            beta: 70.0,
             learn_beta: false,
             beta_log_sd: 1.0,
             tie_margin: 1.0,

@@ -30,7 +30,7 @@ fn read_csv(path: &Path) -> BTreeMap<(String, usize), Vec<f64>> {
         let m: f64 = f[4].parse().expect("m");
         assert!((-1.0..=1.0).contains(&m));
         // Relative reward where measured: every 10th answer and the checkpoints (5 here).
-        let measured = query % 10 == 0 || query == 5;
+        let measured = query.is_multiple_of(10) || query == 5;
         assert_eq!(!f[8].is_empty(), measured, "{line}");
         if measured {
             let (rel, min): (f64, f64) = (f[8].parse().expect("rel"), f[9].parse().expect("min"));
