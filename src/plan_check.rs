@@ -4,7 +4,7 @@
 
 use crate::optim;
 use crate::plan::{plan, plan_robust, reward_of};
-use crate::reward::{Weights, norm};
+use crate::query::feature_space::random_unit;
 use crate::rng::{Purpose, Stream};
 use crate::stats::{median, quantile};
 use crate::world::scenario::NamedScenario;
@@ -39,18 +39,6 @@ pub struct PlanCheck {
     pub p95_ms: f64,
 }
 
-/// A random unit vector in the world's dimension.
-fn random_unit(world: &World, rng: &mut Stream) -> Weights {
-    let d = world.feature_count();
-    loop {
-        let w: Weights = std::array::from_fn(|i| if i < d { rng.normal() } else { 0.0 });
-        let n = norm(&w);
-        if n > 1e-9 {
-            return w.map(|x| x / n);
-        }
-    }
-}
-
 /// Check the planner on `weights` random unit w (seeded by `seed`) in every scenario.
 pub fn plan_check(
     world: &World,
@@ -69,7 +57,7 @@ pub fn plan_check(
     let mut worst_gap = 0.0f64;
     let mut times = Vec::new();
     for _ in 0..weights {
-        let w = random_unit(world, &mut rng);
+        let w = random_unit(&mut rng, world.feature_count());
         let minus_w = w.map(|x| -x);
         for sc in scenarios {
             let s = &sc.scenario;

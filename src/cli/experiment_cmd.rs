@@ -140,6 +140,12 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
     if args.jobs == Some(0) {
         return Err(InputError::flag("--jobs", "must be ≥ 1"));
     }
+    let checkpoints = parse_list("--checkpoints", &args.checkpoints, |c| {
+        c.parse::<usize>()
+            .ok()
+            .filter(|&q| q >= 1)
+            .ok_or_else(|| format!("`{c}` is not a query number ≥ 1"))
+    })?;
     let methods = parse_list("--methods", &args.methods, |m| {
         Method::parse(m).ok_or_else(|| {
             format!("unknown method `{m}`: expected active, non-active or non-synthesis")
@@ -180,7 +186,7 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
         runs: args.runs,
         queries: first.oracle.queries,
         seed: first.engine.seed,
-        checkpoints: Vec::new(),
+        checkpoints,
     })
 }
 
@@ -211,13 +217,12 @@ fn write_outputs(
     plan: &Plan,
     outcome: &Outcome,
     curves: &[curves::Curve],
-    checkpoints: &[usize],
     meta: &report::Meta,
 ) -> Result<Vec<PathBuf>, CliError> {
     let mut csv = Vec::new();
     report::write_csv(plan, outcome, &mut csv)
         .map_err(|e| CliError::Io(format!("cannot format m.csv: {e}")))?;
-    let summary = report::summary(plan, outcome, curves, checkpoints, meta);
+    let summary = report::summary(plan, outcome, curves, &plan.checkpoints, meta);
     let convergence =
         plots::convergence_svg(plan, curves).map_err(|e| CliError::Io(e.to_string()))?;
     let weights = plots::weights_svg(plan, outcome).map_err(|e| CliError::Io(e.to_string()))?;
@@ -237,14 +242,7 @@ fn write_outputs(
 }
 
 pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
-    let mut plan = plan(args)?;
-    let checkpoints = parse_list("--checkpoints", &args.checkpoints, |c| {
-        c.parse::<usize>()
-            .ok()
-            .filter(|&q| q >= 1)
-            .ok_or_else(|| format!("`{c}` is not a query number ≥ 1"))
-    })?;
-    plan.checkpoints = checkpoints.clone();
+    let plan = plan(args)?;
     let started = drivepref::session::utc_now();
     let stamp = started.replace(':', "-");
     let dir = args
@@ -289,7 +287,7 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
         return Ok(130);
     }
     let curves = curves::curves(&plan, &outcome);
-    let written = write_outputs(&dir, &plan, &outcome, &curves, &checkpoints, &meta)?;
+    let written = write_outputs(&dir, &plan, &outcome, &curves, &meta)?;
     for c in &curves {
         let name = plots::label(&plan, c.arm);
         match c.mean.last().filter(|m| m.is_finite()) {

@@ -95,14 +95,16 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             };
             (cfg, engine, log, None)
         };
-    let engine_cfg = engine.config().clone();
-    let relative = RelativeReference::new(
-        &engine_cfg.world,
-        &engine_cfg.bounds,
-        &builtin_scenarios(),
-        &cfg.oracle.w_true,
-        &engine_cfg.synthesis.planner,
-    );
+    let relative = {
+        let e = engine.config();
+        RelativeReference::new(
+            &e.world,
+            &e.bounds,
+            &builtin_scenarios(),
+            &cfg.oracle.w_true,
+            &e.synthesis.planner,
+        )
+    };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut write_error: Option<std::io::Error> = None;

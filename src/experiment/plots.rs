@@ -2,6 +2,7 @@
 //! fonts, so nothing is needed at build or run time):
 //! - `convergence.svg`: m against queries with a ±1 sd band per arm (Fig. 4, left) and the bars
 //!   of m at the last query (Fig. 4, middle; feature-space arms lighter beside them: right);
+//!   below, relative reward against queries;
 //! - `weights.svg`: each weight's distribution before and after, w_true dashed (Figs. 2–3).
 
 use super::curves::{Curve, runs_of};
@@ -9,6 +10,7 @@ use super::{Outcome, Plan};
 use crate::query::{Method, QuerySpace};
 use crate::reward::{Weights, norm};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// A plotting failure (plotters reports it as text).
@@ -91,6 +93,34 @@ pub fn convergence_svg(plan: &Plan, curves: &[Curve]) -> Result<String, PlotErro
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
+/// A chart of the convergence figure (queries on x).
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// One arm's mean curve, with its legend entry.
+fn mean_line(
+    chart: &mut Chart<'_, '_>,
+    points: impl IntoIterator<Item = (f64, f64)>,
+    color: RGBColor,
+    name: String,
+) -> DrawResult {
+    chart
+        .draw_series(LineSeries::new(points, color.stroke_width(2)))?
+        .label(name)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    Ok(())
+}
+
+/// The legend box, lower right.
+fn legend_box<'a>(chart: &mut Chart<'a, 'a>) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
 fn draw_lines(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curve]) -> DrawResult {
     let trajectory_arms: Vec<&Curve> = curves
         .iter()
@@ -125,25 +155,14 @@ fn draw_lines(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curv
         )))?;
     }
     for c in &trajectory_arms {
-        let color = color_of(plan, c.arm);
-        let name = format!("{} ({} runs)", label(plan, c.arm), c.runs);
-        chart
-            .draw_series(LineSeries::new(
-                c.mean.iter().enumerate().map(|(i, m)| ((i + 1) as f64, *m)),
-                color.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+        mean_line(
+            &mut chart,
+            c.mean.iter().enumerate().map(|(i, m)| ((i + 1) as f64, *m)),
+            color_of(plan, c.arm),
+            format!("{} ({} runs)", label(plan, c.arm), c.runs),
+        )?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
-    Ok(())
+    legend_box(&mut chart)
 }
 
 /// The second panel: relative reward of the posterior mean where it was measured.
@@ -191,23 +210,14 @@ fn draw_relative(
         chart.draw_series(p.iter().map(|&(x, m, sd)| {
             PathElement::new(vec![(x, m - sd), (x, (m + sd).min(1.05))], color.mix(0.5))
         }))?;
-        chart
-            .draw_series(LineSeries::new(
-                p.iter().map(|&(x, m, _)| (x, m)),
-                color.stroke_width(2),
-            ))?
-            .label(label(plan, c.arm))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+        mean_line(
+            &mut chart,
+            p.iter().map(|&(x, m, _)| (x, m)),
+            color,
+            label(plan, c.arm),
+        )?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
-    Ok(())
+    legend_box(&mut chart)
 }
 
 fn draw_bars(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curve]) -> DrawResult {

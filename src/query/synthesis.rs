@@ -163,32 +163,42 @@ impl QueryGenerator for ActiveSynthesis {
                 && is_plausible(ctx.world, vars)
         };
         if !usable(&best.0) {
-            let mut fallback = None;
-            for _ in 0..RESCUE_STARTS {
-                let from = random_query(ctx.world, ctx.bounds, rng, true);
-                let (vars, v) = self.synthesize_from(ctx, &from);
-                // A query that shows a difference within the limits beats any other.
-                if usable(&vars) {
-                    best = (vars, v);
-                    fallback = None;
-                    break;
-                }
-                if fallback.is_none() {
-                    fallback = Some(from);
-                }
-            }
-            if !is_plausible(ctx.world, &best.0) {
-                // Every optimised query broke a limit: a plausible start, as drawn.
-                let vars = if is_plausible(ctx.world, &start) {
-                    start
-                } else {
-                    fallback.unwrap_or(start)
-                };
-                let v = ctx.score(&vars.psi(ctx.world)).0;
-                best = (vars, v);
-            }
+            best = self.rescue(ctx, rng, &start, best, &usable);
         }
         Query::new(ctx.world, &best.0, best.1, self.name())
+    }
+}
+
+impl ActiveSynthesis {
+    /// Up to [`RESCUE_STARTS`] syntheses from random plausible variables: the first usable one
+    /// (a difference shown, the limits met) wins. Failing that, `best` if it meets the limits,
+    /// else a plausible start as drawn (`start`, or the first rescue start).
+    fn rescue(
+        &self,
+        ctx: &Context<'_>,
+        rng: &mut Stream,
+        start: &QueryVars<f64>,
+        best: (QueryVars<f64>, f64),
+        usable: &dyn Fn(&QueryVars<f64>) -> bool,
+    ) -> (QueryVars<f64>, f64) {
+        let mut first_from = None;
+        for _ in 0..RESCUE_STARTS {
+            let from = random_query(ctx.world, ctx.bounds, rng, true);
+            let (vars, v) = self.synthesize_from(ctx, &from);
+            if usable(&vars) {
+                return (vars, v);
+            }
+            first_from.get_or_insert(from);
+        }
+        if is_plausible(ctx.world, &best.0) {
+            return best;
+        }
+        let vars = if is_plausible(ctx.world, start) {
+            *start
+        } else {
+            first_from.unwrap_or(*start)
+        };
+        (vars, ctx.score(&vars.psi(ctx.world)).0)
     }
 }
 

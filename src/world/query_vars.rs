@@ -59,28 +59,39 @@ impl<T: Scalar> QueryVars<T> {
 
     /// (Φ(ξ_A), Φ(ξ_B)) over the shared scenario.
     pub fn features(&self, world: &World) -> (Features<T>, Features<T>) {
-        let [other, a, b] = self.rollouts(world);
-        (world.features(&a, &other), world.features(&b, &other))
+        features_of(world, &self.rollouts(world))
     }
 
     /// ψ = Φ(ξ_A) − Φ(ξ_B) (eq. 7), clipped to norm ≤ 1 (see [`clip_to_unit_ball`]).
     pub fn psi(&self, world: &World) -> Features<T> {
-        let (a, b) = self.features(world);
-        clip_to_unit_ball(std::array::from_fn(|i| a[i] - b[i]))
+        psi_of(self.features(world))
     }
 
     /// ψ and the penalty of the world's limits ([`super::limits`]; 0 in the paper's world),
     /// from one rollout of each car.
     pub fn psi_and_penalty(&self, world: &World) -> (Features<T>, T) {
-        let [other, a, b] = self.rollouts(world);
-        let (fa, fb) = (world.features(&a, &other), world.features(&b, &other));
-        let psi = clip_to_unit_ball(std::array::from_fn(|i| fa[i] - fb[i]));
+        let rollouts = self.rollouts(world);
+        let psi = psi_of(features_of(world, &rollouts));
+        let [other, a, b] = rollouts;
         let penalty = match world.model {
             WorldModel::Paper => lift::<T>(0.0),
             WorldModel::Road => super::limits::penalty(&other, &a, &b),
         };
         (psi, penalty)
     }
+}
+
+/// (Φ(ξ_A), Φ(ξ_B)) of the rolled-out (other, A, B).
+fn features_of<T: Scalar>(
+    world: &World,
+    [other, a, b]: &[[State<T>; HORIZON + 1]; 3],
+) -> (Features<T>, Features<T>) {
+    (world.features(a, other), world.features(b, other))
+}
+
+/// The clipped difference of (Φ(ξ_A), Φ(ξ_B)).
+fn psi_of<T: Scalar>((a, b): (Features<T>, Features<T>)) -> Features<T> {
+    clip_to_unit_ball(std::array::from_fn(|i| a[i] - b[i]))
 }
 
 /// ψ / max(1, ‖ψ‖), the original code's clipping of the feature difference (`World.ndf`).
