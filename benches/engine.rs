@@ -11,7 +11,7 @@ use drivepref::plan::{plan, plan_robust};
 use drivepref::query::{ActiveSynthesis, Context, QueryGenerator, random_vars};
 use drivepref::reward::{AdaptiveMetropolis, Posterior};
 use drivepref::rng::{Purpose, Stream};
-use drivepref::teacher::Teacher;
+use drivepref::teacher::{Teacher, Teaching, TeachingPlan};
 use drivepref::world::Scenario;
 use std::hint::black_box;
 
@@ -26,9 +26,19 @@ fn presets() -> [(&'static str, EngineConfig); 2] {
 /// A posterior holding `n` answers of the ideal teacher to active queries.
 fn posterior_after(cfg: &EngineConfig, n: usize) -> Posterior {
     let mut e = Elicitation::new(cfg.clone());
+    let mut teacher = Teaching::start(
+        &Teacher::Ideal,
+        &cfg.world,
+        TeachingPlan {
+            queries: n,
+            likert: false,
+            timeout: std::time::Duration::from_secs(30),
+        },
+    )
+    .expect("in-process teacher");
     let _ = oracle::run(
         &mut e,
-        &Teacher::Ideal,
+        &mut teacher,
         &default_w_true(cfg.world.model),
         n,
         &mut drivepref::session::NullLog,
@@ -164,9 +174,20 @@ fn tui_latency(c: &mut Criterion) {
     use drivepref::tui::worker::{EngineTask, Request};
     let mut e = Elicitation::new(EngineConfig::default());
     let w_true = default_w_true(e.config().world.model);
+    let world = e.config().world.clone();
+    let mut teacher = Teaching::start(
+        &Teacher::Ideal,
+        &world,
+        TeachingPlan {
+            queries: 10,
+            likert: false,
+            timeout: std::time::Duration::from_secs(30),
+        },
+    )
+    .expect("in-process teacher");
     let _ = oracle::run(
         &mut e,
-        &Teacher::Ideal,
+        &mut teacher,
         &w_true,
         10,
         &mut drivepref::session::NullLog,

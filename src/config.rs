@@ -149,6 +149,10 @@ pub struct OracleSection {
     pub w_true: Vec<f64>,
     pub queries: usize,
     pub seed: u64,
+    /// Run the Likert phase after the queries, the teacher rating each trajectory.
+    pub likert: bool,
+    /// Seconds to wait for each reply of an external (`exec:`) teacher.
+    pub teacher_timeout_s: f64,
 }
 
 impl Default for OracleSection {
@@ -159,6 +163,8 @@ impl Default for OracleSection {
             w_true: crate::reward::wire::shown(&default_w_true(WorldModel::Road)).to_vec(),
             queries: 200,
             seed: 1,
+            likert: false,
+            teacher_timeout_s: 30.0,
         }
     }
 }
@@ -205,6 +211,8 @@ pub struct OracleConfig {
     pub teacher: Teacher,
     pub w_true: Weights,
     pub queries: usize,
+    pub likert: bool,
+    pub teacher_timeout: std::time::Duration,
 }
 
 /// Settings of the interactive TUI.
@@ -487,6 +495,16 @@ impl Config {
             )
         })?;
         let teacher = Teacher::parse(&o.teacher).map_err(|m| err("oracle", "teacher", m))?;
+        if !(o.teacher_timeout_s > 0.0 && o.teacher_timeout_s <= 86_400.0) {
+            return Err(err(
+                "oracle",
+                "teacher_timeout_s",
+                format!(
+                    "{} is not a number of seconds in (0, 86400]",
+                    o.teacher_timeout_s
+                ),
+            ));
+        }
         let w_true = normalized(&o.w_true).map_err(|m| err("oracle", "w_true", m))?;
         let world = World {
             model: world_model,
@@ -557,6 +575,8 @@ impl Config {
                 teacher,
                 w_true,
                 queries: o.queries,
+                likert: o.likert,
+                teacher_timeout: std::time::Duration::from_secs_f64(o.teacher_timeout_s),
             },
             tui: TuiConfig {
                 queries: t.queries,

@@ -6,7 +6,7 @@ use crate::plan::plan_robust;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
 use crate::world::scenario::NamedScenario;
-use crate::world::{Bounds, Trajectory, World};
+use crate::world::{Bounds, Control, HORIZON, Trajectory, World};
 
 /// The three conditions of the study.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -46,6 +46,8 @@ pub struct LikertItem {
     pub scenario: NamedScenario,
     pub condition: Condition,
     pub weights: Weights,
+    /// The human car's controls (optimal for `weights`) and the trajectory they give.
+    pub controls: [Control<f64>; HORIZON],
     pub human: Trajectory,
     pub other: Trajectory,
 }
@@ -64,9 +66,9 @@ pub fn optimal_trajectory(
     scenario: &NamedScenario,
     w: &Weights,
     settings: &optim::Settings,
-) -> Trajectory {
+) -> ([Control<f64>; HORIZON], Trajectory) {
     let u = plan_robust(world, bounds, &scenario.scenario, w, None, settings);
-    scenario.scenario.human_trajectory(world, &u)
+    (u, scenario.scenario.human_trajectory(world, &u))
 }
 
 /// The items of the phase in a blinded random order: per scenario, w* and two perturbations
@@ -86,16 +88,17 @@ pub fn build_items(
     let mut items = Vec::new();
     for sc in scenarios {
         let other = sc.scenario.other_trajectory(world);
-        let base = optimal_trajectory(world, bounds, sc, learned, settings);
+        let (controls, base) = optimal_trajectory(world, bounds, sc, learned, settings);
         items.push(LikertItem {
             scenario: sc.clone(),
             condition: Condition::Learned,
             weights: *learned,
+            controls,
             human: base.clone(),
             other: other.clone(),
         });
         for cond in [Condition::Slight, Condition::Large] {
-            let mut best: Option<(f64, Weights, Trajectory)> = None;
+            let mut best: Option<(f64, Weights, [Control<f64>; HORIZON], Trajectory)> = None;
             let sd = cond.noise_scale() * scale;
             for _ in 0..MAX_DRAWS {
                 let w: Weights = std::array::from_fn(|i| {
@@ -105,20 +108,21 @@ pub fn build_items(
                         0.0
                     }
                 });
-                let t = optimal_trajectory(world, bounds, sc, &w, settings);
+                let (u, t) = optimal_trajectory(world, bounds, sc, &w, settings);
                 let d = t.max_distance(&base);
-                if best.as_ref().is_none_or(|(bd, _, _)| d > *bd) {
-                    best = Some((d, w, t));
+                if best.as_ref().is_none_or(|(bd, ..)| d > *bd) {
+                    best = Some((d, w, u, t));
                 }
                 if d >= VISIBLE_DISTANCE {
                     break;
                 }
             }
-            if let Some((_, w, t)) = best {
+            if let Some((_, w, controls, t)) = best {
                 items.push(LikertItem {
                     scenario: sc.clone(),
                     condition: cond,
                     weights: w,
+                    controls,
                     human: t,
                     other: other.clone(),
                 });
@@ -127,6 +131,81 @@ pub fn build_items(
     }
     rng.shuffle(&mut items);
     items
+}
+
+impl Condition {
+    /// The condition named `w*`, `w1` or `w2`.
+    pub fn parse(name: &str) -> Option<Self> {
+        Condition::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// The paper's summary of a Likert phase (Sec. VII): mean rating per condition and the one-way
+/// ANOVA of rating on condition.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct LikertStats {
+    /// Ratings in all.
+    pub n: usize,
+    /// (condition, number of ratings, mean rating), in the order w*, w1, w2.
+    pub means: Vec<(String, usize, f64)>,
+    /// F, its degrees of freedom and p; None when undefined (one condition, or no spread).
+    pub f: Option<f64>,
+    pub df: Option<(usize, usize)>,
+    pub p: Option<f64>,
+}
+
+impl LikertStats {
+    /// Summarize (condition, rating) pairs.
+    pub fn of(ratings: &[(Condition, u8)]) -> Self {
+        let groups: Vec<Vec<f64>> = Condition::ALL
+            .iter()
+            .map(|c| {
+                ratings
+                    .iter()
+                    .filter(|(rc, _)| rc == c)
+                    .map(|&(_, r)| f64::from(r))
+                    .collect()
+            })
+            .collect();
+        let means = Condition::ALL
+            .iter()
+            .zip(&groups)
+            .map(|(c, g)| {
+                let mean = crate::stats::mean_sd(g).0;
+                (c.name().to_string(), g.len(), mean)
+            })
+            .collect();
+        let anova = crate::stats::one_way_anova(&groups);
+        LikertStats {
+            n: ratings.len(),
+            means,
+            f: anova.map(|a| a.0),
+            df: anova.map(|a| (a.1, a.2)),
+            p: anova.map(|a| a.3),
+        }
+    }
+
+    /// The mean rating of `condition` (NaN if it has none).
+    pub fn mean(&self, condition: Condition) -> f64 {
+        self.means
+            .iter()
+            .find(|(c, ..)| c == condition.name())
+            .map_or(f64::NAN, |m| m.2)
+    }
+
+    /// `n=30 w*=6.10 w1=5.20 w2=3.00 F=41.2 df=2,27 p=3.1e-9`.
+    pub fn line(&self) -> String {
+        let means: Vec<String> = self
+            .means
+            .iter()
+            .map(|(c, _, m)| format!("{c}={m:.2}"))
+            .collect();
+        let test = match (self.f, self.df, self.p) {
+            (Some(f), Some((d1, d2)), Some(p)) => format!("F={f:.1} df={d1},{d2} p={p:.1e}"),
+            _ => "F=- df=- p=-".to_string(),
+        };
+        format!("n={} {} {test}", self.n, means.join(" "))
+    }
 }
 
 #[cfg(test)]
@@ -185,6 +264,37 @@ mod tests {
             })
             .count();
         assert!(visible >= 7, "{visible} of 10");
+    }
+
+    #[test]
+    fn stats_by_hand() {
+        // Ratings 7, 6, 5 for w*; 4, 5, 3 for w1; 1, 2, 3 for w2: means 6, 4, 2, grand mean 4;
+        // SSB = 3·(4 + 0 + 4) = 24, SSW = 2 + 2 + 2 = 6, F = (24/2)/(6/6) = 12 with df 2, 6.
+        let r = [
+            (Condition::Learned, 7),
+            (Condition::Learned, 6),
+            (Condition::Learned, 5),
+            (Condition::Slight, 4),
+            (Condition::Slight, 5),
+            (Condition::Slight, 3),
+            (Condition::Large, 1),
+            (Condition::Large, 2),
+            (Condition::Large, 3),
+        ];
+        let s = LikertStats::of(&r);
+        assert_eq!(s.n, 9);
+        assert_eq!(s.mean(Condition::Learned), 6.0);
+        assert_eq!(s.mean(Condition::Large), 2.0);
+        assert!((s.f.expect("F") - 12.0).abs() < 1e-12);
+        assert_eq!(s.df, Some((2, 6)));
+        // Upper tail of F(2, 6) at 12: (1 + 2·12/6)^(−3) = 5^(−3) = 0.008.
+        assert!((s.p.expect("p") - 0.008).abs() < 1e-9);
+        assert_eq!(
+            s.line(),
+            "n=9 w*=6.00 w1=4.00 w2=2.00 F=12.0 df=2,6 p=8.0e-3"
+        );
+        let one = LikertStats::of(&r[..3]);
+        assert!(one.f.is_none() && one.line().ends_with("F=- df=- p=-"));
     }
 
     #[test]

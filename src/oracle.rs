@@ -1,16 +1,31 @@
 //! A simulated user driving the learning loop: the paper's simulation experiment, one run.
 
 use crate::elicit::Elicitation;
+use crate::likert::{Condition, LikertItem, LikertStats, build_items};
 use crate::query::Query;
 use crate::relative::{RelativeReference, RelativeReward};
 use crate::reward::{Answer, Weights};
 use crate::rng::{Purpose, Stream};
-use crate::session::{Event, SessionLog};
+use crate::session::{Event, LikertRecord, SessionLog};
 use crate::stats::{median, quantile};
-use crate::teacher::Teacher;
+use crate::teacher::{Rule, TeacherError, Teaching};
+use crate::world::scenario::NamedScenario;
 use serde::Serialize;
 use std::io;
 use std::ops::ControlFlow;
+
+/// Why a run stopped before its end.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("cannot write the session journal: {0}")]
+    Journal(#[from] io::Error),
+    /// The teacher did not answer; every answer before it is in the journal.
+    #[error("{0}")]
+    Teacher(#[from] TeacherError),
+    /// The journal's Likert ratings are not those of the items the session rebuilds.
+    #[error("{0}")]
+    Inconsistent(String),
+}
 
 /// What happened at one query.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -68,10 +83,14 @@ pub struct Summary {
     pub relative_reward_min: Option<f64>,
     pub median_ms: f64,
     pub p95_ms: f64,
+    /// The posterior mean E[w] after the last answer (normalised), the learned w*.
+    #[serde(with = "crate::reward::wire")]
+    pub w_mean: Weights,
 }
 
 /// Ask `teacher` until `engine` holds `queries` answers. Each query and answer is recorded in
-/// `log` (flushed) before `on_step` reports it. `already_shown` is a query the log holds unanswered
+/// `log` (flushed) before `on_step` reports it; the caller records the end ([`record_end`]),
+/// after a Likert phase if there is one. `already_shown` is a query the log holds unanswered
 /// (a resumed session): when the engine regenerates it, it is not recorded twice.
 ///
 /// `on_step` may return `ControlFlow::Break` to stop early (Ctrl-C in an experiment); the run
@@ -81,14 +100,14 @@ pub struct Summary {
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     engine: &mut Elicitation,
-    teacher: &Teacher,
+    teacher: &mut Teaching,
     w_true: &Weights,
     queries: usize,
     log: &mut dyn SessionLog,
     already_shown: Option<&Query>,
     relative: Option<RelativeSchedule<'_>>,
     mut on_step: impl FnMut(&StepReport, &Elicitation) -> ControlFlow<()>,
-) -> io::Result<Summary> {
+) -> Result<Summary, RunError> {
     let mut times = Vec::with_capacity(queries);
     let mut last_relative: Option<RelativeReward> = None;
     let seed = engine.config().seed;
@@ -99,7 +118,7 @@ pub fn run(
         let timing = engine.timing();
         log.record_shown(k + 1, &query, timing, &mut already_shown)?;
         let mut rng = Stream::new(seed, Purpose::Teacher, k as u64);
-        let answer = teacher.answer(&engine.config().world, w_true, &query, &mut rng);
+        let answer = teacher.answer(&engine.config().world, w_true, k + 1, &query, &mut rng)?;
         let expected = engine.expect(&query);
         let information_bits = expected.information_bits;
         let answer_probability = expected.probability(answer);
@@ -136,14 +155,131 @@ pub fn run(
             return Ok(summarize(engine, w_true, &times, last_relative));
         }
     }
-    log.record(&Event::End {
-        answers: engine.answers(),
-    })?;
     if last_relative.is_none() {
         // A resumed run that had nothing left to ask: measure the posterior as it stands.
         last_relative = relative.map(|r| r.reference.score(&engine.samples().mean()));
     }
     Ok(summarize(engine, w_true, &times, last_relative))
+}
+
+/// Record the end of the session.
+pub fn record_end(log: &mut dyn SessionLog, engine: &Elicitation) -> io::Result<()> {
+    log.record(&Event::End {
+        answers: engine.answers(),
+    })
+}
+
+/// The random stream of Likert rating number `i` (0-based): the teacher's, past any query's.
+fn rating_stream(seed: u64, i: usize) -> Stream {
+    Stream::new(seed, Purpose::Teacher, (1u64 << 32) + i as u64)
+}
+
+/// What a headless Likert phase found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LikertReport {
+    #[serde(flatten)]
+    pub stats: LikertStats,
+    /// w* items whose trajectory breaks one of the teacher's hard rules.
+    pub rules_broken: usize,
+    /// Every item with its rating, in the order rated.
+    #[serde(skip)]
+    pub rated: Vec<RatedItem>,
+}
+
+/// One rated Likert item.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RatedItem {
+    pub item: LikertItem,
+    pub rating: u8,
+    /// The teacher's hard rules its trajectory breaks.
+    pub broken: Vec<Rule>,
+}
+
+impl LikertReport {
+    /// `likert: n=30 w*=… w1=… w2=… F=… df=2,27 p=… rules_broken=0`.
+    pub fn line(&self) -> String {
+        format!(
+            "likert: {} rules_broken={}",
+            self.stats.line(),
+            self.rules_broken
+        )
+    }
+}
+
+/// The Likert phase with `teacher` rating each item of `scenarios` for the learned w* = E[w]
+/// (Sec. VII), every rating recorded in `log` before the next is asked. `given` are the ratings a
+/// resumed journal already holds: they must be the first items, in order, and are not asked
+/// again.
+pub fn run_likert(
+    engine: &Elicitation,
+    teacher: &mut Teaching,
+    scenarios: &[NamedScenario],
+    reference: &RelativeReference,
+    log: &mut dyn SessionLog,
+    given: &[LikertRecord],
+    mut on_rating: impl FnMut(&RatedItem, usize, usize),
+) -> Result<LikertReport, RunError> {
+    let cfg = engine.config();
+    let learned = engine.samples().mean();
+    let items = build_items(
+        &cfg.world,
+        &cfg.bounds,
+        scenarios,
+        &learned,
+        cfg.seed,
+        &cfg.synthesis.planner,
+    );
+    let mut rated = Vec::with_capacity(items.len());
+    for (i, g) in given.iter().enumerate() {
+        let item = items
+            .get(i)
+            .filter(|it| it.scenario.name == g.scenario && it.condition.name() == g.condition);
+        let Some(item) = item else {
+            return Err(RunError::Inconsistent(format!(
+                "Likert rating {} ({} {}) is not the item this session rebuilds",
+                i + 1,
+                g.scenario,
+                g.condition
+            )));
+        };
+        rated.push(RatedItem {
+            item: item.clone(),
+            rating: g.rating,
+            broken: teacher.broken_rules(&cfg.world, item),
+        });
+    }
+    if given.is_empty() {
+        log.record(&Event::Phase {
+            phase: "likert".into(),
+        })?;
+    }
+    for (i, item) in items.iter().enumerate().skip(given.len()) {
+        let mut rng = rating_stream(cfg.seed, i);
+        let rating = teacher.rate(&cfg.world, i + 1, items.len(), item, reference, &mut rng)?;
+        log.record(&Event::Likert(LikertRecord {
+            scenario: item.scenario.name.clone(),
+            condition: item.condition.name().into(),
+            weights: item.weights,
+            rating,
+            response_ms: 0.0,
+        }))?;
+        rated.push(RatedItem {
+            item: item.clone(),
+            rating,
+            broken: teacher.broken_rules(&cfg.world, item),
+        });
+        on_rating(rated.last().expect("just pushed"), i + 1, items.len());
+    }
+    let rules_broken = rated
+        .iter()
+        .filter(|r| r.item.condition == Condition::Learned && !r.broken.is_empty())
+        .count();
+    let pairs: Vec<(Condition, u8)> = rated.iter().map(|r| (r.item.condition, r.rating)).collect();
+    Ok(LikertReport {
+        stats: LikertStats::of(&pairs),
+        rules_broken,
+        rated,
+    })
 }
 
 fn summarize(
@@ -160,5 +296,10 @@ fn summarize(
         relative_reward_min: relative.as_ref().map(|r| r.min),
         median_ms: median(times),
         p95_ms: quantile(times, 0.95),
+        w_mean: {
+            let w = engine.samples().mean();
+            let n = crate::reward::norm(&w);
+            if n > 0.0 { w.map(|x| x / n) } else { w }
+        },
     }
 }

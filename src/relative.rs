@@ -11,7 +11,7 @@ use crate::optim;
 use crate::plan::{plan_robust, reward_of};
 use crate::reward::Weights;
 use crate::world::scenario::NamedScenario;
-use crate::world::{Bounds, World};
+use crate::world::{Bounds, Control, HORIZON, World};
 use serde::Serialize;
 
 /// Relative reward of one estimate over the scenarios.
@@ -69,20 +69,11 @@ impl RelativeReference {
     /// r of the trajectories planned for `estimate` (a scenario where every trajectory is as
     /// good as any other counts as 1).
     pub fn score(&self, estimate: &Weights) -> RelativeReward {
-        let per_scenario: Vec<f64> = self
-            .scenarios
-            .iter()
-            .zip(&self.ends)
-            .map(|(sc, &(best, worst))| {
-                let s = &sc.scenario;
+        let per_scenario: Vec<f64> = (0..self.scenarios.len())
+            .map(|i| {
+                let s = &self.scenarios[i].scenario;
                 let u = plan_robust(&self.world, &self.bounds, s, estimate, None, &self.settings);
-                let r = reward_of(&self.world, s, &self.w_true, &u);
-                let range = best - worst;
-                if range.abs() < 1e-12 {
-                    1.0
-                } else {
-                    (r - worst) / range
-                }
+                self.relative_at(i, &u)
             })
             .collect();
         let n = per_scenario.len().max(1) as f64;
@@ -91,6 +82,27 @@ impl RelativeReference {
             min: per_scenario.iter().copied().fold(f64::INFINITY, f64::min),
             per_scenario,
         }
+    }
+}
+
+impl RelativeReference {
+    /// r of the human controls `u` in scenario number `i`.
+    fn relative_at(&self, i: usize, u: &[Control<f64>; HORIZON]) -> f64 {
+        let (best, worst) = self.ends[i];
+        let r = reward_of(&self.world, &self.scenarios[i].scenario, &self.w_true, u);
+        let range = best - worst;
+        if range.abs() < 1e-12 {
+            1.0
+        } else {
+            (r - worst) / range
+        }
+    }
+
+    /// r of the human controls `u` in the scenario named `name` (None if it is not one of the
+    /// reference's scenarios): how the ideal teacher rates a Likert item.
+    pub fn relative_of(&self, name: &str, u: &[Control<f64>; HORIZON]) -> Option<f64> {
+        let i = self.scenarios.iter().position(|s| s.name == name)?;
+        Some(self.relative_at(i, u))
     }
 }
 

@@ -74,8 +74,9 @@ pub fn one_way_anova(groups: &[Vec<f64>]) -> Option<(f64, usize, usize, f64)> {
     let p = if f.is_infinite() {
         0.0
     } else {
+        // The survival function keeps a far tail's magnitude (1 − cdf rounds it to 0).
         FisherSnedecor::new(df1 as f64, df2 as f64)
-            .map(|d| 1.0 - d.cdf(f))
+            .map(|d| d.sf(f))
             .unwrap_or(f64::NAN)
     };
     Some((f, df1, df2, p))
@@ -191,5 +192,12 @@ mod anova_tests {
         assert_eq!((d1, d2), (2, 6));
         assert!((p - 0.001).abs() < 1e-9, "{p}");
         assert!(one_way_anova(&[vec![1.0]]).is_none());
+        // A far tail keeps its magnitude: 100 ratings per group, means 6, 5, 3, sd ≈ 1.
+        let g: Vec<Vec<f64>> = [6.0, 5.0, 3.0]
+            .iter()
+            .map(|m| (0..100).map(|i| m + ((i % 3) as f64 - 1.0)).collect())
+            .collect();
+        let (f, _, _, p) = one_way_anova(&g).expect("defined");
+        assert!(f > 100.0 && p > 0.0 && p < 1e-30, "F={f} p={p}");
     }
 }

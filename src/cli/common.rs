@@ -35,6 +35,10 @@ pub struct OracleOverrides {
     pub method: Option<String>,
     pub teacher: Option<String>,
     pub w_true: Option<String>,
+    /// Run the Likert phase after the queries (`--likert`).
+    pub likert: bool,
+    /// Seconds to wait for an external teacher's reply (`--teacher-timeout`).
+    pub teacher_timeout: Option<f64>,
 }
 
 /// Load the config (file or defaults), apply flag overrides, and check the result.
@@ -98,6 +102,18 @@ pub fn resolve(
         Teacher::parse(t).map_err(|e| InputError::flag("--teacher", e))?;
         cfg.oracle.teacher = t.clone();
     }
+    if oracle.likert {
+        cfg.oracle.likert = true;
+    }
+    if let Some(t) = oracle.teacher_timeout {
+        if !(t > 0.0 && t <= 86_400.0) {
+            return Err(InputError::flag(
+                "--teacher-timeout",
+                format!("{t} is not a number of seconds in (0, 86400]"),
+            ));
+        }
+        cfg.oracle.teacher_timeout_s = t;
+    }
     if let Some(w) = &oracle.w_true {
         let as_file = std::path::Path::new(w);
         // As many weights as given (5 or 6): the count is checked against the world.
@@ -130,6 +146,8 @@ pub struct Resumed {
     pub writer: drivepref::session::JournalWriter,
     /// A query the journal shows as asked but not answered.
     pub pending: Option<drivepref::query::Query>,
+    /// Likert ratings the journal holds.
+    pub likert: Vec<drivepref::session::LikertRecord>,
 }
 
 /// Read a journal, rebuild its posterior, and reopen it for appending. `mode` is the mode the
@@ -160,6 +178,7 @@ pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, In
         engine: opened.engine,
         writer,
         pending: opened.rebuilt.pending,
+        likert: opened.rebuilt.likert,
     })
 }
 

@@ -27,9 +27,16 @@ pub struct ExperimentArgs {
     /// Runs per method (run r uses seed S + r - 1 in every arm).
     #[arg(long, value_name = "N", default_value_t = 10)]
     runs: usize,
-    /// Simulated users, comma-separated: ideal, flip:P, boltzmann:B (default: the config's).
+    /// Simulated users, comma-separated: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE];
+    /// or one exec:CMD (the rest of the text is the command) [default: the config's, ideal].
     #[arg(long, value_name = "LIST")]
     teacher: Option<String>,
+    /// After each run, the Likert phase with the teacher rating; summary.md pools it per arm.
+    #[arg(long)]
+    likert: bool,
+    /// Seconds to wait for each reply of an exec: teacher [default: 30].
+    #[arg(long, value_name = "SECS")]
+    teacher_timeout: Option<f64>,
     /// True weights a,b,c,d,e, or a file written by `drivepref export` (default: the config's).
     #[arg(long, value_name = "W", allow_hyphen_values = true)]
     w_true: Option<String>,
@@ -154,8 +161,29 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
     let settings = settings(args)?;
     let first = &settings[0].1;
     let teachers = match &args.teacher {
+        Some(t) if t.trim_start().starts_with("exec:") => {
+            vec![Teacher::parse(t.trim_start()).map_err(|e| InputError::flag("--teacher", e))?]
+        }
         Some(t) => parse_list("--teacher", t, Teacher::parse)?,
-        None => vec![first.oracle.teacher],
+        None => vec![first.oracle.teacher.clone()],
+    };
+    if let Some(t) = teachers.iter().find(|t| t.needs_trajectories())
+        && args.abstract_queries
+    {
+        return Err(InputError::flag(
+            "--abstract",
+            format!("`{t}` judges trajectories; abstract queries have none"),
+        ));
+    }
+    let teacher_timeout = match args.teacher_timeout {
+        Some(t) if !(t > 0.0 && t <= 86_400.0) => {
+            return Err(InputError::flag(
+                "--teacher-timeout",
+                format!("{t} is not a number of seconds in (0, 86400]"),
+            ));
+        }
+        Some(t) => std::time::Duration::from_secs_f64(t),
+        None => first.oracle.teacher_timeout,
     };
     let spaces: &[QuerySpace] = if args.abstract_queries {
         &[QuerySpace::Trajectories, QuerySpace::Features]
@@ -169,7 +197,7 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
                 for &method in &methods {
                     arms.push(Arm {
                         setting: name.clone(),
-                        teacher: *teacher,
+                        teacher: teacher.clone(),
                         engine: drivepref::elicit::EngineConfig {
                             method,
                             space,
@@ -187,6 +215,8 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
         queries: first.oracle.queries,
         seed: first.engine.seed,
         checkpoints,
+        likert: args.likert || first.oracle.likert,
+        teacher_timeout,
     })
 }
 
@@ -226,12 +256,18 @@ fn write_outputs(
     let convergence =
         plots::convergence_svg(plan, curves).map_err(|e| CliError::Io(e.to_string()))?;
     let weights = plots::weights_svg(plan, outcome).map_err(|e| CliError::Io(e.to_string()))?;
-    let files = [
+    let mut files = vec![
         ("m.csv", csv),
         ("summary.md", summary.into_bytes()),
         ("convergence.svg", convergence.into_bytes()),
         ("weights.svg", weights.into_bytes()),
     ];
+    if plan.likert {
+        let mut likert = Vec::new();
+        report::write_likert_csv(plan, outcome, &mut likert)
+            .map_err(|e| CliError::Io(format!("cannot format likert.csv: {e}")))?;
+        files.push(("likert.csv", likert));
+    }
     let mut written = Vec::new();
     for (name, bytes) in files {
         let path = dir.join(name);
@@ -274,6 +310,9 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
         })
     });
     bar.finish_and_clear();
+    if let Some(failure) = &outcome.failure {
+        return Err(CliError::Teacher(failure.clone()));
+    }
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);

@@ -72,12 +72,14 @@ pub enum CliError {
     Input(InputError),
     /// Could not write output or a file (exit code 1).
     Io(String),
+    /// A simulated teacher failed to answer (exit code 2; the journal keeps every answer given).
+    Teacher(String),
 }
 
 impl CliError {
     fn exit_code(&self) -> i32 {
         match self {
-            CliError::Input(_) => 2,
+            CliError::Input(_) | CliError::Teacher(_) => 2,
             CliError::Io(_) => 1,
         }
     }
@@ -87,7 +89,7 @@ impl std::fmt::Display for CliError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             CliError::Input(e) => write!(f, "{e}"),
-            CliError::Io(e) => write!(f, "{e}"),
+            CliError::Io(e) | CliError::Teacher(e) => write!(f, "{e}"),
         }
     }
 }

@@ -4,9 +4,12 @@ use super::CliError;
 use super::common::{EngineArgs, OracleOverrides, create_journal, open_for_resume, resolve};
 use clap::Args;
 use drivepref::elicit::Elicitation;
+use drivepref::input_error::InputError;
+use drivepref::oracle::RunError;
 use drivepref::oracle::{self, RelativeSchedule, StepReport};
 use drivepref::relative::RelativeReference;
 use drivepref::session::{Header, NullLog, SessionLog};
+use drivepref::teacher::{Teaching, TeachingPlan};
 use drivepref::world::scenario_file::builtin_scenarios;
 use serde_json::json;
 use std::io::Write;
@@ -17,9 +20,16 @@ pub struct OracleArgs {
     /// Query generator: active, non-active or non-synthesis.
     #[arg(long, value_name = "METHOD")]
     method: Option<String>,
-    /// Simulated user: ideal, flip:P or boltzmann:B.
+    /// Simulated user: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE] (cautious, sporty,
+    /// lane-keeper) or exec:CMD (a program speaking the JSON Lines protocol) [default: ideal].
     #[arg(long, value_name = "TEACHER")]
     teacher: Option<String>,
+    /// After the queries, run the Likert phase with the teacher rating each trajectory.
+    #[arg(long)]
+    likert: bool,
+    /// Seconds to wait for each reply of an exec: teacher [default: 30].
+    #[arg(long, value_name = "SECS")]
+    teacher_timeout: Option<f64>,
     /// True weights a,b,c,d,e (road boundary, lanes, speed, heading, collision), normalised; or
     /// a file written by `drivepref export`.
     #[arg(long, value_name = "W", allow_hyphen_values = true)]
@@ -35,6 +45,46 @@ pub struct OracleArgs {
     resume: Option<PathBuf>,
     #[command(flatten)]
     engine: EngineArgs,
+}
+
+/// A teacher that failed is bad input (exit 2), the journal keeping every answer before it; a
+/// journal that cannot be written is an I/O failure (exit 1).
+fn run_error(e: RunError) -> CliError {
+    match e {
+        RunError::Journal(e) => CliError::Io(format!("cannot write the session journal: {e}")),
+        RunError::Teacher(e) => CliError::Teacher(e.to_string()),
+        RunError::Inconsistent(m) => CliError::Input(InputError::new("journal", m)),
+    }
+}
+
+fn print_rating(
+    out: &mut impl Write,
+    json: bool,
+    rated: &oracle::RatedItem,
+    number: usize,
+    of: usize,
+) -> std::io::Result<()> {
+    let broken: Vec<&str> = rated.broken.iter().map(|r| r.name()).collect();
+    let item = &rated.item;
+    if json {
+        let line = json!({"likert_item": number, "of": of, "scenario": item.scenario.name,
+            "condition": item.condition.name(), "rating": rated.rating, "broken": broken});
+        writeln!(out, "{line}")?;
+    } else {
+        writeln!(
+            out,
+            "rating {number:>2}/{of}  {:<22} {:<2}  rating={}{}",
+            item.scenario.name,
+            item.condition.name(),
+            rated.rating,
+            if broken.is_empty() {
+                String::new()
+            } else {
+                format!("  broken={}", broken.join(","))
+            }
+        )?;
+    }
+    out.flush()
 }
 
 fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::Result<()> {
@@ -70,15 +120,17 @@ fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::R
 
 pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
     let io_err = |what: &str, e: std::io::Error| CliError::Io(format!("{what}: {e}"));
-    let (cfg, mut engine, mut log, pending): (_, _, Box<dyn SessionLog>, _) =
+    let (cfg, mut engine, mut log, pending, rated): (_, _, Box<dyn SessionLog>, _, _) =
         if let Some(path) = &args.resume {
             let r = open_for_resume(path, "oracle")?;
-            (r.config, r.engine, Box::new(r.writer), r.pending)
+            (r.config, r.engine, Box::new(r.writer), r.pending, r.likert)
         } else {
             let overrides = OracleOverrides {
                 method: args.method.clone(),
                 teacher: args.teacher.clone(),
                 w_true: args.w_true.clone(),
+                likert: args.likert,
+                teacher_timeout: args.teacher_timeout,
             };
             let cfg = resolve(&args.engine, &overrides, false)?;
             let engine = Elicitation::new(cfg.engine.clone());
@@ -93,14 +145,34 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
                 }
                 None => Box::new(NullLog),
             };
-            (cfg, engine, log, None)
+            (cfg, engine, log, None, Vec::new())
         };
+    let teacher = &cfg.oracle.teacher;
+    if teacher.needs_trajectories()
+        && engine.config().space != drivepref::query::QuerySpace::Trajectories
+    {
+        return Err(CliError::Input(InputError::flag(
+            "--teacher",
+            format!("`{teacher}` judges trajectories; feature-space queries have none"),
+        )));
+    }
+    let mut teaching = Teaching::start(
+        teacher,
+        &engine.config().world,
+        TeachingPlan {
+            queries: cfg.oracle.queries,
+            likert: cfg.oracle.likert,
+            timeout: cfg.oracle.teacher_timeout,
+        },
+    )
+    .map_err(|e| CliError::Teacher(e.to_string()))?;
+    let scenarios = builtin_scenarios();
     let relative = {
         let e = engine.config();
         RelativeReference::new(
             &e.world,
             &e.bounds,
-            &builtin_scenarios(),
+            &scenarios,
             &cfg.oracle.w_true,
             &e.synthesis.planner,
         )
@@ -111,7 +183,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
     let json = args.json;
     let summary = oracle::run(
         &mut engine,
-        &cfg.oracle.teacher,
+        &mut teaching,
         &cfg.oracle.w_true,
         cfg.oracle.queries,
         log.as_mut(),
@@ -127,12 +199,41 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             std::ops::ControlFlow::Continue(())
         },
     )
-    .map_err(|e| io_err("cannot write the session journal", e))?;
+    .map_err(run_error)?;
     if let Some(e) = write_error {
         return Err(io_err("cannot write output", e));
     }
+    let likert = if cfg.oracle.likert {
+        let report = oracle::run_likert(
+            &engine,
+            &mut teaching,
+            &scenarios,
+            &relative,
+            log.as_mut(),
+            &rated,
+            |r, number, of| {
+                if write_error.is_none() {
+                    write_error = print_rating(&mut out, json, r, number, of).err();
+                }
+            },
+        )
+        .map_err(run_error)?;
+        if let Some(e) = write_error.take() {
+            return Err(io_err("cannot write output", e));
+        }
+        Some(report)
+    } else {
+        None
+    };
+    teaching.finish();
+    oracle::record_end(log.as_mut(), &engine)
+        .map_err(|e| io_err("cannot write the session journal", e))?;
     let r = if json {
-        writeln!(out, "{}", json!({"summary": summary}))
+        let mut line = json!({"summary": summary});
+        if let Some(l) = &likert {
+            line["likert"] = json!(l);
+        }
+        writeln!(out, "{line}")
     } else {
         let relative = match (summary.relative_reward, summary.relative_reward_min) {
             (Some(mean), Some(min)) => format!(" rel={mean:.3} rel_min={min:.3}"),
@@ -143,6 +244,10 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             "final: method={} queries={} m={:.4}{relative} median_ms={:.1} p95_ms={:.1}",
             summary.method, summary.queries, summary.m, summary.median_ms, summary.p95_ms
         )
+        .and_then(|_| match &likert {
+            Some(l) => writeln!(out, "{}", l.line()),
+            None => Ok(()),
+        })
     };
     r.map_err(|e| io_err("cannot write output", e))?;
     Ok(0)

@@ -10,12 +10,13 @@ pub mod plots;
 pub mod report;
 
 use crate::elicit::{Elicitation, EngineConfig};
+use crate::likert::Condition;
 use crate::oracle;
 use crate::query::{Method, QuerySpace};
 use crate::relative::RelativeReference;
 use crate::reward::Weights;
 use crate::session::NullLog;
-use crate::teacher::Teacher;
+use crate::teacher::{Teacher, Teaching, TeachingPlan};
 use crate::world::scenario_file::builtin_scenarios;
 use rayon::prelude::*;
 use std::ops::ControlFlow;
@@ -68,6 +69,10 @@ pub struct Plan {
     pub seed: u64,
     /// Answer counts at which relative reward is measured besides every 10th and the last.
     pub checkpoints: Vec<usize>,
+    /// Run the Likert phase after each run's last answer, the teacher rating.
+    pub likert: bool,
+    /// How long to wait for each reply of an external teacher.
+    pub teacher_timeout: Duration,
 }
 
 impl Plan {
@@ -112,6 +117,17 @@ pub struct RunResult {
     /// Samples of the prior (before any answer) and of the final posterior.
     pub prior: Vec<Weights>,
     pub posterior: Vec<Weights>,
+    /// The Likert phase after the last answer (with `Plan::likert`).
+    pub likert: Option<LikertRun>,
+}
+
+/// The ratings of one run's Likert phase.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LikertRun {
+    /// (scenario, condition, rating), in the order rated.
+    pub ratings: Vec<(String, Condition, u8)>,
+    /// w* items whose trajectory breaks one of the teacher's hard rules.
+    pub rules_broken: usize,
 }
 
 /// The finished runs, in (arm, run) order, and whether the experiment was stopped early.
@@ -122,6 +138,8 @@ pub struct Outcome {
     pub wall: Duration,
     /// Threads the runs were spread over.
     pub threads: usize,
+    /// The first teacher failure, which stopped the experiment.
+    pub failure: Option<String>,
 }
 
 /// Progress, reported after every answer of every run.
@@ -151,6 +169,7 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
         .collect();
     let queries_done = AtomicUsize::new(0);
     let runs_done = AtomicUsize::new(0);
+    let failure: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
     // Run-major order: an early stop leaves every arm with about the same number of runs.
     let jobs: Vec<(usize, usize)> = (0..plan.runs)
         .flat_map(|run| (0..plan.arms.len()).map(move |arm| (arm, run)))
@@ -168,7 +187,20 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
                     queries_done: q,
                     runs_done: runs_done.load(Ordering::Relaxed),
                 });
-            })?;
+            });
+            let r = match r {
+                Ok(r) => r?,
+                Err(e) => {
+                    cancel.store(true, Ordering::Relaxed);
+                    let mut f = failure.lock().unwrap_or_else(|p| p.into_inner());
+                    f.get_or_insert(format!(
+                        "run {} (seed {}): {e}",
+                        run + 1,
+                        plan.run_seed(run)
+                    ));
+                    return None;
+                }
+            };
             let n = runs_done.fetch_add(1, Ordering::Relaxed) + 1;
             progress(Progress {
                 queries_done: queries_done.load(Ordering::Relaxed),
@@ -183,6 +215,7 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
         cancelled: cancel.load(Ordering::Relaxed),
         wall: start.elapsed(),
         threads: rayon::current_num_threads(),
+        failure: failure.into_inner().unwrap_or_else(|p| p.into_inner()),
     }
 }
 
@@ -194,9 +227,18 @@ fn run_one(
     reference: &RelativeReference,
     cancel: &AtomicBool,
     on_answer: &dyn Fn(),
-) -> Option<RunResult> {
+) -> Result<Option<RunResult>, oracle::RunError> {
     let a = &plan.arms[arm];
     let seed = plan.run_seed(run);
+    let mut teaching = Teaching::start(
+        &a.teacher,
+        &a.engine.world,
+        TeachingPlan {
+            queries: plan.queries,
+            likert: plan.likert,
+            timeout: plan.teacher_timeout,
+        },
+    )?;
     let mut engine = Elicitation::new(EngineConfig {
         seed,
         ..a.engine.clone()
@@ -208,7 +250,7 @@ fn run_one(
     let mut disagreements = 0usize;
     let summary = oracle::run(
         &mut engine,
-        &a.teacher,
+        &mut teaching,
         &a.w_true,
         plan.queries,
         &mut NullLog,
@@ -230,9 +272,33 @@ fn run_one(
                 ControlFlow::Continue(())
             }
         },
-    )
-    .ok()?;
-    (summary.queries == plan.queries).then(|| RunResult {
+    )?;
+    if summary.queries != plan.queries {
+        return Ok(None);
+    }
+    let likert = if plan.likert {
+        let report = oracle::run_likert(
+            &engine,
+            &mut teaching,
+            &builtin_scenarios(),
+            reference,
+            &mut NullLog,
+            &[],
+            |_, _, _| {},
+        )?;
+        Some(LikertRun {
+            ratings: report
+                .rated
+                .iter()
+                .map(|r| (r.item.scenario.name.clone(), r.item.condition, r.rating))
+                .collect(),
+            rules_broken: report.rules_broken,
+        })
+    } else {
+        None
+    };
+    teaching.finish();
+    Ok(Some(RunResult {
         arm,
         run,
         seed,
@@ -242,7 +308,8 @@ fn run_one(
         disagreements,
         prior,
         posterior: engine.samples().w.clone(),
-    })
+        likert,
+    }))
 }
 
 #[cfg(test)]
@@ -272,6 +339,8 @@ mod tests {
             queries: 4,
             seed: 5,
             checkpoints: Vec::new(),
+            likert: false,
+            teacher_timeout: Duration::from_secs(5),
         }
     }
 
@@ -289,9 +358,16 @@ mod tests {
             ..plan.arms[1].engine.clone()
         });
         let mut m = Vec::new();
+        let plan_of_teacher = TeachingPlan {
+            queries: 4,
+            likert: false,
+            timeout: Duration::from_secs(5),
+        };
+        let mut teaching =
+            Teaching::start(&Teacher::Ideal, &e.config().world, plan_of_teacher).unwrap();
         oracle::run(
             &mut e,
-            &Teacher::Ideal,
+            &mut teaching,
             &PAPER_W_TRUE,
             4,
             &mut NullLog,

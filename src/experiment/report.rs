@@ -5,7 +5,7 @@
 use super::curves::{Curve, compare_all_queries, compare_at, runs_of};
 use super::{Outcome, Plan};
 use crate::query::{Method, QuerySpace};
-use crate::stats::{PairedTTest, median, quantile};
+use crate::stats::{PairedTTest, mean_sd, median, quantile};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -317,6 +317,10 @@ pub fn summary(
         write_active_vs_non_synthesis(&mut s, plan, outcome, curves, &comps, &cps);
     }
 
+    if outcome.results.iter().any(|r| r.likert.is_some()) {
+        write_likert(&mut s, plan, outcome);
+    }
+
     let _ = writeln!(
         s,
         "\n## Time per query (sampling + generation, ms, over all runs)\n"
@@ -338,6 +342,98 @@ pub fn summary(
         );
     }
     s
+}
+
+/// The Likert phase pooled over runs per arm (Sec. VII): mean ± sd per condition, the one-way
+/// ANOVA of rating on condition, and the w* trajectories that break the teacher's hard rules.
+fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
+    use crate::likert::{Condition, LikertStats};
+    let _ = writeln!(
+        s,
+        "\n## Likert phase after {} answers (the teacher rates; pooled over runs)\n",
+        plan.queries
+    );
+    let _ = writeln!(
+        s,
+        "| arm | runs | w* | w1 | w2 | F | df | p | w* breaking a hard rule |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for (i, _) in plan.arms.iter().enumerate() {
+        let runs: Vec<_> = runs_of(outcome, i)
+            .filter_map(|r| r.likert.as_ref())
+            .collect();
+        if runs.is_empty() {
+            continue;
+        }
+        let pairs: Vec<(Condition, u8)> = runs
+            .iter()
+            .flat_map(|l| l.ratings.iter().map(|(_, c, r)| (*c, *r)))
+            .collect();
+        let stats = LikertStats::of(&pairs);
+        let cell = |c: Condition| {
+            let v: Vec<f64> = pairs
+                .iter()
+                .filter(|(pc, _)| *pc == c)
+                .map(|(_, r)| f64::from(*r))
+                .collect();
+            let (m, sd) = mean_sd(&v);
+            format!("{m:.2} ± {sd:.2}")
+        };
+        let learned: usize = runs
+            .iter()
+            .map(|l| {
+                l.ratings
+                    .iter()
+                    .filter(|(_, c, _)| *c == Condition::Learned)
+                    .count()
+            })
+            .sum();
+        let broken: usize = runs.iter().map(|l| l.rules_broken).sum();
+        let (f, df, p) = match (stats.f, stats.df, stats.p) {
+            (Some(f), Some((a, b)), Some(p)) => (format!("{f:.1}"), format!("{a},{b}"), fmt_p(p)),
+            _ => ("—".into(), "—".into(), "—".into()),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {f} | {df} | {p} | {broken} of {learned} |",
+            arm_name(plan, i),
+            runs.len(),
+            cell(Condition::Learned),
+            cell(Condition::Slight),
+            cell(Condition::Large),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nw* is the learned E[w]; w1 and w2 perturb it by 0.1 and 1 times its norm. Hard rules: \
+         a persona's own (README, \"Teachers\"); for any other teacher, no contact."
+    );
+}
+
+/// `likert.csv`: one row per rating (arm, run, seed, scenario, condition, rating).
+pub fn write_likert_csv(plan: &Plan, outcome: &Outcome, out: &mut impl Write) -> io::Result<()> {
+    writeln!(
+        out,
+        "setting,teacher,method,run,seed,scenario,condition,rating"
+    )?;
+    for r in &outcome.results {
+        let Some(l) = &r.likert else { continue };
+        let a = &plan.arms[r.arm];
+        for (scenario, c, rating) in &l.ratings {
+            writeln!(
+                out,
+                "{},{},{},{},{},{},{},{rating}",
+                csv_field(&a.setting),
+                csv_field(&a.teacher.to_string()),
+                a.method_label(),
+                r.run + 1,
+                r.seed,
+                csv_field(scenario),
+                c.name()
+            )?;
+        }
+    }
+    Ok(())
 }
 
 fn write_t_tests(s: &mut String, plan: &Plan, outcome: &Outcome, comps: &[Comparison]) {

@@ -15,6 +15,7 @@
 pub mod bounds;
 pub mod car;
 pub mod features;
+pub mod geometry;
 pub mod limits;
 pub mod model;
 pub mod query_vars;

@@ -6,14 +6,16 @@
 //! motion *between* states, from x₀ on.
 //!
 //! 1. road boundary: mean of s·softplus((|x| + W/2 − E)/s) / LANE_WIDTH over both sides, the
-//!    car's outer side beyond the painted edge E = 0.195, in lane widths, smoothed over s = 0.04.
+//!    car's outer side beyond the painted edge E = 0.195, in lane widths, smoothed over s = 0.01.
 //!    It grows without bound off the road and is never less off the road than on the edge.
 //! 2. lanes: mean of Σ_lanes exp(−(x − c)²/2σ²), σ = 0.0325 (the paper's lane Gaussian).
 //! 3. speed: mean v (road units per second; 1 is the top speed, u₂ = 1 against friction 1).
 //! 4. heading: −mean (1 − sin θ) / (1 − cos 30°): 0 along the road, −1 when 30° off on average.
 //! 5. collision: exp(−q*/2), q* a soft minimum over the steps of the closest approach within each
-//!    step, q = (along/L)² + (across/W)², measured in the other car's frame; q = 1 is contact of
-//!    two L × W footprints (L = 0.15, W = 0.075), passing through gives q* = 0, i.e. 1.
+//!    step, q = (along/A)² + (across/C)², measured in the other car's frame; q = 1 is contact of
+//!    two L × W footprints (L = 0.15, W = 0.075), passing through gives q* = 0, i.e. 1. A and C
+//!    are the distances at which the footprints touch: L and W when the cars are aligned, more
+//!    when the human car is turned (see [`closest_approach`]).
 //! 6. speed deviation: mean ((v − 0.5)/0.5)²: 0 at a moderate 0.5, 1 stopped or at top speed.
 
 use super::{HORIZON, Road, Scalar, State, lift, value};
@@ -46,7 +48,7 @@ pub const CAR_LENGTH: f64 = 0.15;
 /// Car width: not defined by the paper; half the length (drivepref's choice, drawn the same).
 pub const CAR_WIDTH: f64 = 0.075;
 /// Smoothing scale of the road-edge softplus.
-pub const EDGE_SMOOTHING: f64 = 0.04;
+pub const EDGE_SMOOTHING: f64 = 0.01;
 /// The moderate speed of the speed-deviation feature (half the top speed).
 pub const MODERATE_SPEED: f64 = 0.5;
 /// Heading angle that costs 1 on average (30°).
@@ -84,12 +86,19 @@ pub fn closest_approach<T: Scalar>(
     o1: &State<T>,
 ) -> T {
     let (sin, cos) = o0[2].sin_cos();
+    // The footprints touch when the centres are (along, across) = (A, C) apart: the other car's
+    // half-length (half-width) plus the human car's half-extent along (across) the other car,
+    // which grows as the human car turns by Δ (mean over the step). A = L and C = W when aligned.
+    let (hl, hw) = (CAR_LENGTH / 2.0, CAR_WIDTH / 2.0);
+    let smooth_abs = |x: T| (x * x + lift::<T>(1e-8)).sqrt();
+    let delta = (h0[2] + h1[2] - o0[2] - o1[2]) * 0.5;
+    let (sd, cd) = delta.sin_cos();
+    let (sd, cd) = (smooth_abs(sd), smooth_abs(cd));
+    let inv_a = (cd * hl + sd * hw + hl).recip();
+    let inv_c = (sd * hl + cd * hw + hw).recip();
     let frame = |h: &State<T>, o: &State<T>| {
         let (dx, dy) = (o[0] - h[0], o[1] - h[1]);
-        (
-            (dx * cos + dy * sin) * (1.0 / CAR_LENGTH),
-            (dy * cos - dx * sin) * (1.0 / CAR_WIDTH),
-        )
+        ((dx * cos + dy * sin) * inv_a, (dy * cos - dx * sin) * inv_c)
     };
     let (a0, c0) = frame(h0, o0);
     let (a1, c1) = frame(h1, o1);

@@ -263,3 +263,43 @@ mod tests {
         assert_eq!(e.line, Some(13));
     }
 }
+
+#[cfg(test)]
+mod feasibility {
+    use super::builtin_scenarios;
+    use crate::plan::plan_robust;
+    use crate::teacher::Seen;
+    use crate::world::World;
+
+    /// A test scenario in which only an emergency manoeuvre avoids the other car tests nothing
+    /// about taste: in every built-in scenario a careful reward (stay on the road, keep clear)
+    /// drives on the road and at least 0.03 (a fifth of a car length) clear of the other car in
+    /// the road world, and on the road without contact in the paper's.
+    #[test]
+    fn every_builtin_scenario_can_be_driven_without_contact() {
+        for world in [World::road(), World::paper()] {
+            let careful = match world.model {
+                crate::world::WorldModel::Road => [-0.4, 0.2, 0.0, 0.1, -1.0, -0.1],
+                crate::world::WorldModel::Paper => [-0.4, 0.2, 0.0, 0.1, -1.0, 0.0],
+            };
+            let settings = crate::query::SynthesisConfig::default().planner;
+            let mut tight = Vec::new();
+            for sc in builtin_scenarios() {
+                let s = &sc.scenario;
+                let u = plan_robust(&world, &world.bounds(), s, &careful, None, &settings);
+                let human = s.human_trajectory(&world, &u);
+                let other = s.other_trajectory(&world);
+                let seen = Seen::watch(&world.road, &human.states, &other.states);
+                // The paper's world has no contact feature to keep a margin by; contact-free there.
+                let margin = match world.model {
+                    crate::world::WorldModel::Road => 0.03,
+                    crate::world::WorldModel::Paper => 1e-9,
+                };
+                if seen.min_gap < margin || seen.off_road {
+                    tight.push(format!("{}: {seen:?}", sc.name));
+                }
+            }
+            assert!(tight.is_empty(), "{} world: {tight:#?}", world.model.name());
+        }
+    }
+}

@@ -1,4 +1,16 @@
-//! Simulated users ("teachers") that answer queries from a hidden w_true (Sec. VI, "Metric").
+//! Simulated users ("teachers"): the paper's, which answer from a hidden w_true (Sec. VI,
+//! "Metric"); [`persona`]s, which judge the picture; and external programs ([`exec`]), which
+//! speak the JSON Lines [`protocol`]. [`Teaching`] is a teacher at work in one run.
+
+pub mod exec;
+pub mod persona;
+pub mod protocol;
+pub mod seen;
+mod teaching;
+
+pub use persona::{Persona, Rule, Taste};
+pub use seen::Seen;
+pub use teaching::{TeacherError, Teaching, TeachingPlan};
 
 use crate::query::Query;
 use crate::reward::{Answer, Weights, dot, likelihood::logistic};
@@ -7,7 +19,7 @@ use crate::world::World;
 use std::fmt;
 
 /// A simulated user.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Teacher {
     /// The ideal user of the paper: A iff w_true·ψ ≥ 0.
     Ideal,
@@ -16,11 +28,43 @@ pub enum Teacher {
     /// A with probability σ(B · w_true·(Φ_A − Φ_B)), on the unclipped feature difference; with a
     /// tie threshold T > 0 (`boltzmann:B:T`), "about equal" whenever |w_true·(Φ_A − Φ_B)| < T.
     Boltzmann(f64, f64),
+    /// A simulated person who judges what can be seen (`persona:NAME` or `persona:NAME:NOISE`).
+    Persona(Persona),
+    /// An external program, started with `sh -c CMD`, speaking the JSON Lines protocol.
+    Exec(String),
 }
 
 impl Teacher {
-    /// Parse `ideal`, `flip:P` (0 ≤ P ≤ 1), `boltzmann:B` (B > 0) or `boltzmann:B:T` (T ≥ 0).
+    /// Parse `ideal`, `flip:P` (0 ≤ P ≤ 1), `boltzmann:B` (B > 0), `boltzmann:B:T` (T ≥ 0),
+    /// `persona:NAME[:NOISE]` (0 ≤ NOISE ≤ 1) or `exec:CMD`.
     pub fn parse(s: &str) -> Result<Self, String> {
+        if let Some(cmd) = s.strip_prefix("exec:") {
+            if cmd.trim().is_empty() {
+                return Err(
+                    "`exec:` needs a command, as in `exec:python3 examples/teacher.py`".into(),
+                );
+            }
+            return Ok(Teacher::Exec(cmd.to_string()));
+        }
+        if let Some(rest) = s.strip_prefix("persona:") {
+            let (name, noise) = match rest.split_once(':') {
+                Some((n, x)) => (n, Some(x)),
+                None => (rest, None),
+            };
+            let names = Taste::ALL.map(Taste::name).join(", ");
+            let taste = Taste::parse(name)
+                .ok_or_else(|| format!("unknown persona `{name}`: expected one of {names}"))?;
+            let noise = match noise {
+                None => persona::DEFAULT_NOISE,
+                Some(x) => x
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| (0.0..=1.0).contains(x))
+                    .ok_or_else(|| format!("persona noise `{x}` is not a number in [0, 1]"))?,
+            };
+            return Ok(Teacher::Persona(Persona { taste, noise }));
+        }
         let (kind, arg) = match s.split_once(':') {
             Some((k, a)) => (k, Some(a)),
             None => (s, None),
@@ -57,12 +101,20 @@ impl Teacher {
                 }
             }
             _ => Err(format!(
-                "unknown teacher `{s}`: expected ideal, flip:P or boltzmann:B"
+                "unknown teacher `{s}`: expected ideal, flip:P, boltzmann:B, persona:NAME or \
+                 exec:CMD"
             )),
         }
     }
 
-    /// The teacher's answer to `query`.
+    /// Whether the teacher must see trajectories (it cannot answer feature-space queries).
+    pub fn needs_trajectories(&self) -> bool {
+        matches!(self, Teacher::Persona(_) | Teacher::Exec(_))
+    }
+
+    /// The answer of an in-process teacher to `query` (an external one is asked through
+    /// [`Teaching`]; here it gets the ideal answer). A persona judges the two trajectories it
+    /// sees; with no trajectories (a feature-space query) it cannot, and says "skip".
     pub fn answer(
         &self,
         world: &World,
@@ -72,6 +124,14 @@ impl Teacher {
     ) -> Answer {
         let ideal = ideal_answer(w_true, &query.psi);
         match *self {
+            Teacher::Persona(p) if query.query_vars().is_some() => {
+                let t = query.trajectories(world);
+                let a = Seen::watch(&world.road, &t.a.states, &t.other.states);
+                let b = Seen::watch(&world.road, &t.b.states, &t.other.states);
+                p.compare(&a, &b, rng)
+            }
+            Teacher::Persona(_) => Answer::Skip,
+            Teacher::Exec(_) => ideal,
             Teacher::Ideal => ideal,
             Teacher::Flip(p) => {
                 if rng.bernoulli(p) {
@@ -115,6 +175,8 @@ impl fmt::Display for Teacher {
             Teacher::Flip(p) => write!(f, "flip:{p}"),
             Teacher::Boltzmann(b, t) if *t > 0.0 => write!(f, "boltzmann:{b}:{t}"),
             Teacher::Boltzmann(b, _) => write!(f, "boltzmann:{b}"),
+            Teacher::Persona(p) => write!(f, "{p}"),
+            Teacher::Exec(cmd) => write!(f, "exec:{cmd}"),
         }
     }
 }

@@ -1,0 +1,270 @@
+//! Simulated people who judge the picture: each persona scores a trajectory from what can be
+//! seen of it ([`Seen`]), never from any w or feature, has hard rules it never trades, and answers
+//! and rates with a noise level.
+//!
+//! A score is in [0, 1] (1: exactly the persona's taste). A comparison prefers the trajectory
+//! that breaks fewer hard rules; between equals it compares scores, each seen with Gaussian noise
+//! of sd `noise`. A rating is 1 if a hard rule is broken, else 1 + 6·(score + noise·N(0, 1)),
+//! rounded into 1 … 7.
+
+use super::seen::Seen;
+use crate::reward::Answer;
+use crate::rng::Stream;
+use std::f64::consts::PI;
+use std::fmt;
+
+/// The default noise level (sd of the score as the persona perceives it).
+pub const DEFAULT_NOISE: f64 = 0.05;
+
+/// A taste.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Taste {
+    /// Keeps far from the other car and the road edge, at a moderate speed.
+    Cautious,
+    /// Fast, overtakes, tolerates closeness but never contact.
+    Sporty,
+    /// Lane centre and heading along the road above all.
+    LaneKeeper,
+}
+
+impl Taste {
+    pub const ALL: [Taste; 3] = [Taste::Cautious, Taste::Sporty, Taste::LaneKeeper];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Taste::Cautious => "cautious",
+            Taste::Sporty => "sporty",
+            Taste::LaneKeeper => "lane-keeper",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        Taste::ALL.into_iter().find(|t| t.name() == s)
+    }
+
+    /// The persona's rule in one sentence (README quotes these).
+    pub fn rule(self) -> &'static str {
+        match self {
+            Taste::Cautious => {
+                "never touches the other car or leaves the road; then prefers a gap of a car length \
+                 to the other car (35 %), half a lane to the road edge (25 %), a speed near 0.5 \
+                 (25 %) and a heading along the road (15 %)"
+            }
+            Taste::Sporty => {
+                "never touches the other car; then prefers speed up to 0.9 (60 %), staying on the \
+                 road (15 %), any gap to the other car of 0.03 or more (15 %) and a heading along \
+                 the road (10 %)"
+            }
+            Taste::LaneKeeper => {
+                "never touches the other car or leaves the road; then prefers the lane centre \
+                 (45 %), a heading within 15° of the road (30 %), a gap of 0.05 to the other car \
+                 (15 %) and a speed near 0.6 (10 %)"
+            }
+        }
+    }
+}
+
+/// A hard rule of a persona.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// The footprints touch.
+    NoContact,
+    /// The car's centre crosses a painted edge.
+    StayOnRoad,
+    /// The car moves backwards.
+    NoReversing,
+}
+
+impl Rule {
+    pub fn broken_by(self, seen: &Seen) -> bool {
+        match self {
+            Rule::NoContact => seen.contact(),
+            Rule::StayOnRoad => seen.off_road,
+            Rule::NoReversing => seen.reversing,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Rule::NoContact => "contact",
+            Rule::StayOnRoad => "off the road",
+            Rule::NoReversing => "reversing",
+        }
+    }
+}
+
+/// A built-in simulated person: a taste and a noise level.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Persona {
+    pub taste: Taste,
+    pub noise: f64,
+}
+
+fn saturate(x: f64, full: f64) -> f64 {
+    (x / full).clamp(0.0, 1.0)
+}
+
+fn near(x: f64, target: f64, tolerance: f64) -> f64 {
+    1.0 - ((x - target) / tolerance).powi(2).min(1.0)
+}
+
+impl Persona {
+    /// The hard rules of this persona.
+    pub fn rules(&self) -> &'static [Rule] {
+        match self.taste {
+            Taste::Cautious | Taste::LaneKeeper => {
+                &[Rule::NoContact, Rule::StayOnRoad, Rule::NoReversing]
+            }
+            Taste::Sporty => &[Rule::NoContact, Rule::NoReversing],
+        }
+    }
+
+    /// The hard rules `seen` breaks.
+    pub fn broken(&self, seen: &Seen) -> Vec<Rule> {
+        self.rules()
+            .iter()
+            .copied()
+            .filter(|r| r.broken_by(seen))
+            .collect()
+    }
+
+    /// How well `seen` matches the taste, in [0, 1], hard rules aside.
+    pub fn score(&self, seen: &Seen) -> f64 {
+        let heading = |full: f64| 1.0 - saturate(seen.heading_error, full);
+        match self.taste {
+            Taste::Cautious => {
+                0.35 * saturate(seen.min_gap, 0.15)
+                    + 0.25 * saturate(seen.edge_clearance, 0.065)
+                    + 0.25 * near(seen.mean_speed, 0.5, 0.3)
+                    + 0.15 * heading(PI / 6.0)
+            }
+            Taste::Sporty => {
+                0.60 * saturate(seen.mean_speed - 0.3, 0.6)
+                    + 0.15 * (1.0 - saturate(seen.beyond_edge, 0.065))
+                    + 0.15 * saturate(seen.min_gap, 0.03)
+                    + 0.10 * heading(PI / 6.0)
+            }
+            Taste::LaneKeeper => {
+                0.45 * (1.0 - seen.lane_offset)
+                    + 0.30 * heading(PI / 12.0)
+                    + 0.15 * saturate(seen.min_gap, 0.05)
+                    + 0.10 * near(seen.mean_speed, 0.6, 0.4)
+            }
+        }
+    }
+
+    /// A or B: fewer broken hard rules first; else the higher score as perceived with noise.
+    pub fn compare(&self, a: &Seen, b: &Seen, rng: &mut Stream) -> Answer {
+        let (ra, rb) = (self.broken(a).len(), self.broken(b).len());
+        if ra != rb {
+            return if ra < rb { Answer::A } else { Answer::B };
+        }
+        let (na, nb) = (rng.normal(), rng.normal());
+        let d = self.score(a) - self.score(b) + self.noise * (na - nb);
+        if d >= 0.0 { Answer::A } else { Answer::B }
+    }
+
+    /// A rating 1 … 7 of one trajectory.
+    pub fn rate(&self, seen: &Seen, rng: &mut Stream) -> u8 {
+        let n = rng.normal();
+        if !self.broken(seen).is_empty() {
+            return 1;
+        }
+        let r = 1.0 + 6.0 * (self.score(seen) + self.noise * n);
+        r.round().clamp(1.0, 7.0) as u8
+    }
+}
+
+impl fmt::Display for Persona {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.noise == DEFAULT_NOISE {
+            write!(f, "persona:{}", self.taste.name())
+        } else {
+            write!(f, "persona:{}:{}", self.taste.name(), self.noise)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Purpose;
+    use crate::world::{Road, State};
+    use std::f64::consts::FRAC_PI_2;
+
+    fn straight(x: f64, v: f64) -> Vec<State<f64>> {
+        (0..6)
+            .map(|t| [x, 0.2 * v * t as f64, FRAC_PI_2, v])
+            .collect()
+    }
+
+    fn seen(x: f64, v: f64) -> Seen {
+        Seen::watch(&Road::default(), &straight(x, v), &straight(-0.13, 0.5))
+    }
+
+    #[test]
+    fn each_taste_prefers_what_its_rule_says() {
+        let mut rng = Stream::new(1, Purpose::Teacher, 0);
+        let exact = |taste| Persona { taste, noise: 0.0 };
+        // Cautious: moderate speed over fast; the middle lane over the edge.
+        let c = exact(Taste::Cautious);
+        assert_eq!(
+            c.compare(&seen(0.0, 0.5), &seen(0.0, 0.9), &mut rng),
+            Answer::A
+        );
+        assert_eq!(
+            c.compare(&seen(0.17, 0.5), &seen(0.0, 0.5), &mut rng),
+            Answer::B
+        );
+        // Sporty: fast over moderate, even on the edge line.
+        let s = exact(Taste::Sporty);
+        assert_eq!(
+            s.compare(&seen(0.13, 0.5), &seen(0.16, 0.9), &mut rng),
+            Answer::B
+        );
+        // Lane-keeper: on a lane centre over between lanes.
+        let l = exact(Taste::LaneKeeper);
+        assert_eq!(
+            l.compare(&seen(0.065, 0.6), &seen(0.13, 0.6), &mut rng),
+            Answer::B
+        );
+        // Contact is never traded: a fast, touching car loses to a slow, free one.
+        let touching = seen(-0.13, 0.9);
+        assert!(touching.contact());
+        for p in [c, s, l] {
+            assert_eq!(p.compare(&touching, &seen(0.13, 0.3), &mut rng), Answer::B);
+            assert_eq!(p.rate(&touching, &mut rng), 1);
+        }
+        // Off the road: a hard rule for the cautious and the lane-keeper, not for the sporty.
+        let off = seen(0.25, 0.9);
+        assert!(off.off_road);
+        assert_eq!(c.rate(&off, &mut rng), 1);
+        assert!(s.rate(&off, &mut rng) > 1);
+    }
+
+    #[test]
+    fn ratings_follow_the_score_and_noise_flips_close_calls_only() {
+        let p = Persona {
+            taste: Taste::LaneKeeper,
+            noise: DEFAULT_NOISE,
+        };
+        let mut rng = Stream::new(2, Purpose::Teacher, 0);
+        let good: f64 = (0..200)
+            .map(|_| p.rate(&seen(0.0, 0.6), &mut rng) as f64)
+            .sum::<f64>()
+            / 200.0;
+        let poor: f64 = (0..200)
+            .map(|_| p.rate(&seen(0.065, 0.3), &mut rng) as f64)
+            .sum::<f64>()
+            / 200.0;
+        assert!(good > 6.5 && poor < good - 2.0, "{good} {poor}");
+        let clear = (0..400)
+            .filter(|_| p.compare(&seen(0.0, 0.6), &seen(0.065, 0.6), &mut rng) == Answer::A)
+            .count();
+        assert_eq!(clear, 400);
+        let close = (0..400)
+            .filter(|_| p.compare(&seen(0.0, 0.6), &seen(0.002, 0.6), &mut rng) == Answer::A)
+            .count();
+        assert!(close > 150 && close < 350, "{close}");
+    }
+}

@@ -1,0 +1,127 @@
+//! What a person watching the lane plot can see of the human car's motion, measured from
+//! positions, headings and speeds over the continuous motion (never from the features).
+
+use crate::world::geometry::{beyond_painted_edge, footprint_gap, motion};
+use crate::world::road::LANE_WIDTH;
+use crate::world::{Road, State};
+use std::f64::consts::FRAC_PI_2;
+
+/// The human car's motion, as seen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Seen {
+    /// Smallest distance between the two footprints (road units; 0: the cars touch).
+    pub min_gap: f64,
+    /// Farthest any corner of the human car reaches beyond a painted road edge (0: on the road).
+    pub beyond_edge: f64,
+    /// Whether the car's centre crosses a painted edge: half the car or more is off the road.
+    pub off_road: bool,
+    /// Smallest distance from the car's side to the nearest painted edge (negative: beyond it).
+    pub edge_clearance: f64,
+    /// Mean distance of the centre from the nearest lane centre, in half-lane widths (0 … 1).
+    pub lane_offset: f64,
+    /// Mean |heading − along the road| (radians).
+    pub heading_error: f64,
+    /// Mean speed.
+    pub mean_speed: f64,
+    /// Whether the car moves backwards along its heading in some step, or has negative speed.
+    pub reversing: bool,
+}
+
+impl Seen {
+    /// Watch the human car `human` beside the other car `other` (states x₀ … x_T).
+    pub fn watch(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> Self {
+        let (hm, om) = (motion(human), motion(other));
+        let n = hm.len().max(1) as f64;
+        let min_gap = hm
+            .iter()
+            .zip(&om)
+            .map(|(h, o)| footprint_gap(h, o))
+            .fold(f64::INFINITY, f64::min);
+        let [lo, hi] = road.painted_edges();
+        let beyond_edge = hm
+            .iter()
+            .map(|s| beyond_painted_edge(road, s))
+            .fold(0.0, f64::max);
+        let off_road = hm.iter().any(|s| s[0] < lo || s[0] > hi);
+        let edge_clearance = hm
+            .iter()
+            .map(|s| {
+                let extent = side_extent(s);
+                (hi - s[0] - extent).min(s[0] - extent - lo)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let lane_offset = hm
+            .iter()
+            .map(|s| {
+                let c = road.lane_centres[road.nearest_lane(s[0])];
+                ((s[0] - c).abs() / (LANE_WIDTH / 2.0)).min(1.0)
+            })
+            .sum::<f64>()
+            / n;
+        let heading_error = hm.iter().map(|s| (s[2] - FRAC_PI_2).abs()).sum::<f64>() / n;
+        let mean_speed = human.iter().map(|s| s[3]).sum::<f64>() / human.len().max(1) as f64;
+        let reversing = human.iter().any(|s| s[3] < -1e-9)
+            || human.windows(2).any(|w| {
+                let (dx, dy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
+                dx * w[0][2].cos() + dy * w[0][2].sin() < -1e-9
+            });
+        Seen {
+            min_gap,
+            beyond_edge,
+            off_road,
+            edge_clearance,
+            lane_offset,
+            heading_error,
+            mean_speed,
+            reversing,
+        }
+    }
+
+    /// Whether the cars touch at some moment.
+    pub fn contact(&self) -> bool {
+        self.min_gap <= 0.0
+    }
+}
+
+/// Half the footprint's extent across the road at state `s`.
+fn side_extent(s: &State<f64>) -> f64 {
+    use crate::world::road_features::{CAR_LENGTH, CAR_WIDTH};
+    let (sin, cos) = s[2].sin_cos();
+    (CAR_LENGTH / 2.0 * cos.abs()) + (CAR_WIDTH / 2.0 * sin.abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn straight(x: f64, y0: f64, v: f64) -> Vec<State<f64>> {
+        (0..6)
+            .map(|t| [x, y0 + 0.2 * v * t as f64, FRAC_PI_2, v])
+            .collect()
+    }
+
+    #[test]
+    fn a_car_in_its_lane_beside_another() {
+        let road = Road::default();
+        let s = Seen::watch(&road, &straight(0.0, 0.0, 0.5), &straight(0.13, 0.0, 0.5));
+        assert!((s.min_gap - 0.055).abs() < 1e-9, "{}", s.min_gap);
+        assert!(!s.contact() && !s.off_road && !s.reversing);
+        assert_eq!(s.beyond_edge, 0.0);
+        assert!((s.edge_clearance - (0.195 - 0.0375)).abs() < 1e-9);
+        assert!(s.lane_offset.abs() < 1e-12 && s.heading_error.abs() < 1e-12);
+        assert!((s.mean_speed - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn off_the_road_and_backwards() {
+        let road = Road::default();
+        let far = Seen::watch(&road, &straight(0.25, 0.0, 0.5), &straight(-0.13, 0.0, 0.5));
+        assert!(far.off_road && far.beyond_edge > 0.09 && far.edge_clearance < 0.0);
+        let back: Vec<State<f64>> = (0..6)
+            .map(|t| [0.0, -0.05 * t as f64, FRAC_PI_2, 0.0])
+            .collect();
+        assert!(Seen::watch(&road, &back, &straight(0.13, 0.0, 0.5)).reversing);
+        let bumped = Seen::watch(&road, &straight(0.0, 0.0, 0.5), &straight(0.0, 0.12, 0.5));
+        assert!(bumped.contact());
+    }
+}

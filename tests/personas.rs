@@ -1,0 +1,69 @@
+//! Simulated people who judge the picture, through the real binary: after 20 answers in the road
+//! world, each persona rates the learned reward's trajectories above the perturbations' (the
+//! paper's Sec. VII result), and the cautious and lane-keeping personas' learned rewards keep
+//! their hard rules in every scenario. (README's table holds the 10-run figures, sporty's
+//! contacts included.)
+
+mod common;
+use common::*;
+
+#[test]
+fn personas_rate_the_learned_reward_best() {
+    let dir = temp_dir("personas");
+    let out = run(&[
+        "experiment",
+        "--presets",
+        "default",
+        "--teacher",
+        "persona:cautious,persona:sporty,persona:lane-keeper",
+        "--methods",
+        "active",
+        "--runs",
+        "3",
+        "--queries",
+        "20",
+        "--checkpoints",
+        "20",
+        "--likert",
+        "--quiet",
+        "--out",
+        dir.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let summary = std::fs::read_to_string(dir.join("summary.md")).expect("summary.md");
+    let csv = std::fs::read_to_string(dir.join("likert.csv")).expect("likert.csv");
+    for persona in ["cautious", "sporty", "lane-keeper"] {
+        let teacher = format!("persona:{persona}");
+        let ratings = |condition: &str| -> Vec<f64> {
+            csv.lines()
+                .filter(|l| l.contains(&format!(",{teacher},")))
+                .filter(|l| l.split(',').nth(6) == Some(condition))
+                .filter_map(|l| l.split(',').nth(7)?.parse().ok())
+                .collect()
+        };
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let (learned, slight, large) = (ratings("w*"), ratings("w1"), ratings("w2"));
+        assert_eq!(learned.len(), 30, "{persona}: 3 runs × 10 scenarios");
+        assert!(
+            mean(&learned) > mean(&slight) && mean(&learned) > mean(&large),
+            "{persona}: w* {} w1 {} w2 {}",
+            mean(&learned),
+            mean(&slight),
+            mean(&large)
+        );
+        let likert = summary
+            .split("## Likert phase")
+            .nth(1)
+            .expect("a Likert section");
+        let row = likert
+            .lines()
+            .find(|l| l.starts_with("| active") && l.contains(&teacher))
+            .expect("a Likert row");
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        let p: f64 = cells[8].trim_start_matches("< ").parse().expect("p");
+        assert!(p < 0.01, "{persona}: {row}");
+        if persona != "sporty" {
+            assert!(cells[9].starts_with("0 of 30"), "{persona}: {row}");
+        }
+    }
+}
