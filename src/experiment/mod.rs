@@ -16,7 +16,7 @@ use crate::query::{Method, QuerySpace};
 use crate::relative::RelativeReference;
 use crate::reward::Weights;
 use crate::session::NullLog;
-use crate::teacher::{Teacher, Teaching, TeachingPlan};
+use crate::teacher::{Rule, Teacher, Teaching, TeachingPlan};
 use crate::world::scenario_file::builtin_scenarios;
 use rayon::prelude::*;
 use std::ops::ControlFlow;
@@ -124,8 +124,8 @@ pub struct RunResult {
 /// The ratings of one run's Likert phase.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LikertRun {
-    /// (scenario, condition, rating), in the order rated.
-    pub ratings: Vec<(String, Condition, u8)>,
+    /// (scenario, condition, rating, hard rules broken), in the order rated.
+    pub ratings: Vec<(String, Condition, u8, Vec<Rule>)>,
     /// w* items whose trajectory breaks one of the teacher's hard rules.
     pub rules_broken: usize,
 }
@@ -290,7 +290,10 @@ fn run_one(
             ratings: report
                 .rated
                 .iter()
-                .map(|r| (r.item.scenario.name.clone(), r.item.condition, r.rating))
+                .map(|r| {
+                    let (sc, c) = (r.item.scenario.name.clone(), r.item.condition);
+                    (sc, c, r.rating, r.broken.clone())
+                })
                 .collect(),
             rules_broken: report.rules_broken,
         })

@@ -367,7 +367,7 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
         }
         let pairs: Vec<(Condition, u8)> = runs
             .iter()
-            .flat_map(|l| l.ratings.iter().map(|(_, c, r)| (*c, *r)))
+            .flat_map(|l| l.ratings.iter().map(|(_, c, r, _)| (*c, *r)))
             .collect();
         let stats = LikertStats::of(&pairs);
         let cell = |c: Condition| {
@@ -384,7 +384,7 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
             .map(|l| {
                 l.ratings
                     .iter()
-                    .filter(|(_, c, _)| *c == Condition::Learned)
+                    .filter(|(_, c, ..)| *c == Condition::Learned)
                     .count()
             })
             .sum();
@@ -410,7 +410,8 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
     );
 }
 
-/// `likert.csv`: one row per rating (arm, run, seed, scenario, condition, rating).
+/// `likert.csv`: one row per rating (arm, run, seed, scenario, condition, rating, and the hard
+/// rules its trajectory breaks, `;`-separated).
 pub fn write_likert_csv(plan: &Plan, outcome: &Outcome, out: &mut impl Write) -> io::Result<()> {
     writeln!(
         out,
@@ -419,17 +420,19 @@ pub fn write_likert_csv(plan: &Plan, outcome: &Outcome, out: &mut impl Write) ->
     for r in &outcome.results {
         let Some(l) = &r.likert else { continue };
         let a = &plan.arms[r.arm];
-        for (scenario, c, rating) in &l.ratings {
+        for (scenario, c, rating, broken) in &l.ratings {
+            let broken: Vec<&str> = broken.iter().map(|r| r.name()).collect();
             writeln!(
                 out,
-                "{},{},{},{},{},{},{},{rating}",
+                "{},{},{},{},{},{},{},{rating},{}",
                 csv_field(&a.setting),
                 csv_field(&a.teacher.to_string()),
                 a.method_label(),
                 r.run + 1,
                 r.seed,
                 csv_field(scenario),
-                c.name()
+                c.name(),
+                csv_field(&broken.join(";"))
             )?;
         }
     }
