@@ -55,17 +55,20 @@ pub struct StepReport {
 /// Relative reward is measured after every this many answers, and after the last.
 pub const RELATIVE_EVERY: usize = 10;
 
-/// When a run measures relative reward: every [`RELATIVE_EVERY`] answers, after the last, and
-/// after each answer count in `also_at` (an experiment's checkpoints).
+/// When a run measures relative reward: after every `every` answers (none if 0), after the last,
+/// and after each answer count in `also_at` (an experiment's checkpoints).
 #[derive(Clone, Copy, Debug)]
 pub struct RelativeSchedule<'a> {
     pub reference: &'a RelativeReference,
+    pub every: usize,
     pub also_at: &'a [usize],
 }
 
 impl RelativeSchedule<'_> {
     fn due(&self, answers: usize, last: usize) -> bool {
-        answers.is_multiple_of(RELATIVE_EVERY) || answers == last || self.also_at.contains(&answers)
+        (self.every > 0 && answers.is_multiple_of(self.every))
+            || answers == last
+            || self.also_at.contains(&answers)
     }
 }
 
@@ -95,8 +98,8 @@ pub struct Summary {
 ///
 /// `on_step` may return `ControlFlow::Break` to stop early (Ctrl-C in an experiment); the run
 /// then ends without an `end` event, as an interrupted session does, and the summary covers the
-/// answers given. With `relative`, the relative reward of the posterior mean is measured every
-/// [`RELATIVE_EVERY`] answers and after the last.
+/// answers given. With `relative`, the relative reward of the posterior mean is measured as its
+/// schedule says.
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     engine: &mut Elicitation,

@@ -31,9 +31,48 @@ pub fn mean_sd(values: &[f64]) -> (f64, f64) {
     (mean, var.sqrt())
 }
 
+/// Half the width of the two-sided t-based confidence interval for a mean of `n` values with
+/// sample sd `sd`: t_{(1+level)/2, n−1} · sd / √n. None with fewer than two values.
+pub fn t_half_width(sd: f64, n: usize, level: f64) -> Option<f64> {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    if n < 2 || !(0.0..1.0).contains(&level) {
+        return None;
+    }
+    let t = StudentsT::new(0.0, 1.0, (n - 1) as f64)
+        .ok()?
+        .inverse_cdf(0.5 + level / 2.0);
+    Some(t * sd / (n as f64).sqrt())
+}
+
+/// The 95 % t-based confidence interval (lower, upper) of the mean of `values`.
+pub fn ci95(values: &[f64]) -> Option<(f64, f64)> {
+    let (mean, sd) = mean_sd(values);
+    let h = t_half_width(sd, values.len(), 0.95)?;
+    Some((mean - h, mean + h))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn confidence_intervals_by_hand() {
+        // t quantiles from tables: t_{0.975, 9} = 2.262157, t_{0.975, 2} = 4.302653,
+        // t_{0.975, 199} = 1.971957.
+        let h = t_half_width(2.0, 10, 0.95).expect("defined");
+        assert!((h - 2.262157 * 2.0 / 10f64.sqrt()).abs() < 1e-5, "{h}");
+        let h = t_half_width(1.0, 3, 0.95).expect("defined");
+        assert!((h - 4.302653 / 3f64.sqrt()).abs() < 1e-5, "{h}");
+        let h = t_half_width(0.07, 200, 0.95).expect("defined");
+        assert!((h - 1.971957 * 0.07 / 200f64.sqrt()).abs() < 1e-6, "{h}");
+        // 1, 2, 3: mean 2, sd 1, n 3: 2 ± 4.302653/√3 = 2 ± 2.484138.
+        let (lo, hi) = ci95(&[1.0, 2.0, 3.0]).expect("defined");
+        assert!(
+            (lo + 0.484138).abs() < 1e-5 && (hi - 4.484138).abs() < 1e-5,
+            "{lo} {hi}"
+        );
+        assert!(ci95(&[1.0]).is_none() && t_half_width(1.0, 1, 0.95).is_none());
+    }
 
     #[test]
     fn by_hand() {

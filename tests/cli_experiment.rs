@@ -135,6 +135,22 @@ fn tiny_experiment_writes_every_file_and_its_t_test_is_right() {
     );
     assert!(summary.contains("the machine has"));
     assert!(summary.contains("| paper | ideal | active | 2 | 0.0 % |"));
+    // The 95 % confidence interval of m after 10 answers over the 2 runs, by hand from m.csv:
+    // mean ± t_{0.975, 1}·sd/√2, t_{0.975, 1} = tan(0.475π) = 12.7062 (Cauchy).
+    let last: Vec<f64> = (1..=2).map(|r| m[&("active".to_string(), r)][9]).collect();
+    let mean10 = (last[0] + last[1]) / 2.0;
+    let sd10 = ((last[0] - mean10).powi(2) + (last[1] - mean10).powi(2)).sqrt();
+    let h = (0.475 * std::f64::consts::PI).tan() * sd10 / 2f64.sqrt();
+    let cell = format!(
+        "{mean10:.3} ± {sd10:.3} [{:.3}, {:.3}]",
+        mean10 - h,
+        mean10 + h
+    );
+    let active_row = summary
+        .lines()
+        .find(|l| l.starts_with("| paper | ideal | active | 2 |"))
+        .expect("the active row");
+    assert!(active_row.contains(&cell), "{cell} in {active_row}");
     assert!(
         summary.contains("## Relative reward after 5 and 10 answers"),
         "{summary}"

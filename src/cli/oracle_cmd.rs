@@ -190,6 +190,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         pending.as_ref(),
         Some(RelativeSchedule {
             reference: &relative,
+            every: oracle::RELATIVE_EVERY,
             also_at: &[],
         }),
         |step, _| {

@@ -67,7 +67,7 @@ pub struct Plan {
     pub runs: usize,
     pub queries: usize,
     pub seed: u64,
-    /// Answer counts at which relative reward is measured besides every 10th and the last.
+    /// Answer counts at which relative reward is measured besides the last.
     pub checkpoints: Vec<usize>,
     /// Run the Likert phase after each run's last answer, the teacher rating.
     pub likert: bool,
@@ -108,7 +108,7 @@ pub struct RunResult {
     /// m after answers 1..=queries.
     pub m: Vec<f64>,
     /// Relative reward (mean, min over the scenarios) after answers 1..=queries, where measured
-    /// (every 10th answer, the checkpoints and the last).
+    /// (the checkpoints and the last).
     pub relative: Vec<Option<(f64, f64)>>,
     /// Milliseconds per query (sampling plus generation).
     pub ms: Vec<f64>,
@@ -255,8 +255,11 @@ fn run_one(
         plan.queries,
         &mut NullLog,
         None,
+        // At the checkpoints and the last answer only: each measurement plans every scenario
+        // three times (robust planner), which would double a 200-run experiment's time.
         Some(oracle::RelativeSchedule {
             reference,
+            every: 0,
             also_at: &plan.checkpoints,
         }),
         |step: &oracle::StepReport, _| {

@@ -1,6 +1,6 @@
 //! The experiment's figures, as SVG text (plotters' SVG backend; text is left to the viewer's
 //! fonts, so nothing is needed at build or run time):
-//! - `convergence.svg`: m against queries with a ±1 sd band per arm (Fig. 4, left) and the bars
+//! - `convergence.svg`: m against queries with a ±1 sd band and the mean's 95 % CI per arm (Fig. 4, left) and the bars
 //!   of m at the last query (Fig. 4, middle; feature-space arms lighter beside them: right);
 //!   below, relative reward against queries;
 //! - `weights.svg`: each weight's distribution before and after, w_true dashed (Figs. 2–3).
@@ -128,7 +128,7 @@ fn draw_lines(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curv
         .collect();
     let mut chart = ChartBuilder::on(area)
         .caption(
-            "Alignment m against queries (mean ± 1 sd over runs)",
+            "Alignment m against queries (mean; ± 1 sd and, darker, its 95 % CI over runs)",
             ("sans-serif", 20),
         )
         .margin(15)
@@ -144,15 +144,23 @@ fn draw_lines(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curv
         .draw()?;
     for c in &trajectory_arms {
         let color = color_of(plan, c.arm);
-        let upper = (0..c.mean.len()).map(|i| ((i + 1) as f64, (c.mean[i] + c.sd[i]).min(1.0)));
-        let lower = (0..c.mean.len())
-            .rev()
-            .map(|i| ((i + 1) as f64, (c.mean[i] - c.sd[i]).max(0.0)));
-        let band: Vec<(f64, f64)> = upper.chain(lower).collect();
-        chart.draw_series(std::iter::once(Polygon::new(
-            band,
-            color.mix(0.18).filled(),
-        )))?;
+        // The light band is ±1 sd over the runs, the darker one the mean's 95 % t-interval.
+        let ci = crate::stats::t_half_width(1.0, c.runs, 0.95).unwrap_or(0.0);
+        for (width, alpha) in [(1.0, 0.18), (ci, 0.30)] {
+            if width == 0.0 {
+                continue;
+            }
+            let upper =
+                (0..c.mean.len()).map(|i| ((i + 1) as f64, (c.mean[i] + width * c.sd[i]).min(1.0)));
+            let lower = (0..c.mean.len())
+                .rev()
+                .map(|i| ((i + 1) as f64, (c.mean[i] - width * c.sd[i]).max(0.0)));
+            let band: Vec<(f64, f64)> = upper.chain(lower).collect();
+            chart.draw_series(std::iter::once(Polygon::new(
+                band,
+                color.mix(alpha).filled(),
+            )))?;
+        }
     }
     for c in &trajectory_arms {
         mean_line(

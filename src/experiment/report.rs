@@ -226,7 +226,8 @@ pub fn summary(
 
     let _ = writeln!(
         s,
-        "\n## m after {} answers (mean ± sd over runs)\n",
+        "\n## m after {} answers (mean ± sd [95 % confidence interval of the mean, t-based] over \
+         the runs)\n",
         join_and(&cps.iter().map(|c| c.to_string()).collect::<Vec<_>>())
     );
     let fall_from = FALL_FROM.min(plan.queries);
@@ -258,6 +259,8 @@ pub fn summary(
             let (m, sd) = (c.mean[q - 1], c.sd[q - 1]);
             if m.is_nan() {
                 let _ = write!(s, " — |");
+            } else if let Some(h) = crate::stats::t_half_width(sd, c.runs, 0.95) {
+                let _ = write!(s, " {m:.3} ± {sd:.3} [{:.3}, {:.3}] |", m - h, m + h);
             } else {
                 let _ = write!(s, " {m:.3} ± {sd:.3} |");
             }

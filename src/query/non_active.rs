@@ -1,7 +1,8 @@
 //! The non-active baseline (Sec. VI, "Conditions"): a uniformly random scenario, with A and B each
-//! optimal for its own posterior sample; no acquisition is optimised.
+//! optimal for its own posterior sample (the prior's before the first answer); no acquisition is
+//! optimised.
 
-use super::synthesis::initial_query;
+use super::synthesis::{FirstWeights, initial_query};
 use super::{Context, Query, QueryGenerator, SynthesisConfig};
 use crate::rng::Stream;
 
@@ -21,7 +22,9 @@ impl QueryGenerator for NonActive {
     }
 
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
-        let vars = initial_query(ctx, &self.cfg, rng);
+        // Before the first answer, A and B are planned for prior samples (the original's
+        // `gen(samples, dumb=True)` is given the prior's samples then).
+        let vars = initial_query(ctx, &self.cfg, FirstWeights::PriorSample, rng);
         let psi = vars.psi(ctx.world);
         let objective = ctx.score(&psi).0;
         Query::new(ctx.world, &vars, objective, self.name())

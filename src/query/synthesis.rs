@@ -56,21 +56,37 @@ pub fn objective_and_gradient(ctx: &Context<'_>, q: &[f64]) -> (f64, Vec<f64>) {
     (v - penalty, grad)
 }
 
-/// A weight vector to start a trajectory from: a random posterior sample, or a standard normal
-/// draw (in the world's dimension) before the first answer (original `World.gen`).
-pub fn start_weights(ctx: &Context<'_>, rng: &mut Stream) -> Weights {
-    if ctx.answers == 0 || ctx.samples.is_empty() {
+/// What the two trajectories of a query start from before the first answer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FirstWeights {
+    /// A standard normal draw in the world's dimension (drivepref's synthesis starts).
+    StandardNormal,
+    /// A sample of the prior, as the original's non-active baseline plans its first query.
+    PriorSample,
+}
+
+/// A weight vector to start a trajectory from: a random posterior sample; before the first
+/// answer, as `first` says.
+pub fn start_weights(ctx: &Context<'_>, first: FirstWeights, rng: &mut Stream) -> Weights {
+    let from_samples =
+        !ctx.samples.is_empty() && (ctx.answers > 0 || first == FirstWeights::PriorSample);
+    if from_samples {
+        ctx.samples.w[rng.index(ctx.samples.len())]
+    } else {
         let dim = ctx.world.feature_count();
         std::array::from_fn(|i| if i < dim { rng.normal() } else { 0.0 })
-    } else {
-        ctx.samples.w[rng.index(ctx.samples.len())]
     }
 }
 
 /// The original initialisation: everything uniform in its box (in the road world, a plausible
 /// scenario), then A and B each planned for its own plausible reward (steps 1–2 of `World.gen`);
 /// by the robust planner when `cfg.robust_starts`, else from the drawn controls as the original.
-pub fn initial_query(ctx: &Context<'_>, cfg: &SynthesisConfig, rng: &mut Stream) -> QueryVars<f64> {
+pub fn initial_query(
+    ctx: &Context<'_>,
+    cfg: &SynthesisConfig,
+    first: FirstWeights,
+    rng: &mut Stream,
+) -> QueryVars<f64> {
     let mut vars = random_query(ctx.world, ctx.bounds, rng, false);
     let scenario = Scenario {
         human_start: vars.human_start(),
@@ -78,7 +94,7 @@ pub fn initial_query(ctx: &Context<'_>, cfg: &SynthesisConfig, rng: &mut Stream)
         other_controls: vars.other_controls(),
     };
     for block in [CONTROLS_A, CONTROLS_B] {
-        let w = start_weights(ctx, rng);
+        let w = start_weights(ctx, first, rng);
         let start = if block == CONTROLS_A {
             vars.controls_a()
         } else {
@@ -149,10 +165,10 @@ impl QueryGenerator for ActiveSynthesis {
     /// implausible, up to [`RESCUE_STARTS`] starts from random variables (departure: the
     /// original code can return such a query); in the road world, a plausible query always.
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
-        let start = initial_query(ctx, &self.cfg, rng);
+        let start = initial_query(ctx, &self.cfg, FirstWeights::StandardNormal, rng);
         let mut best = self.synthesize_from(ctx, &start);
         for _ in 0..self.cfg.restarts {
-            let start = initial_query(ctx, &self.cfg, rng);
+            let start = initial_query(ctx, &self.cfg, FirstWeights::StandardNormal, rng);
             let (vars, v) = self.synthesize_from(ctx, &start);
             if v > best.1 {
                 best = (vars, v);
