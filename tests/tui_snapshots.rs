@@ -179,6 +179,31 @@ fn too_small_says_how_large() {
 }
 
 #[test]
+fn keys_do_nothing_while_the_terminal_is_too_small() {
+    let mut h = Harness::new(20);
+    let before = h.screen(80, 24);
+    h.app.update(Message::Resize(60, 20));
+    for code in [
+        KeyCode::Char('a'),
+        KeyCode::Char('b'),
+        KeyCode::Char('='),
+        KeyCode::Char('s'),
+    ] {
+        h.key(code);
+    }
+    assert!(h.task.engine.answers() == 0 && !h.app.quit);
+    // Enlarged again: the same query is on screen, unanswered; then a key answers it.
+    h.app.update(Message::Resize(80, 24));
+    assert_eq!(h.screen(80, 24), before);
+    h.key(KeyCode::Char('a'));
+    assert_eq!(h.task.engine.answers(), 1);
+    // q quits at once from the too-small message (no confirmation it could not show).
+    h.app.update(Message::Resize(60, 20));
+    h.key(KeyCode::Char('q'));
+    assert!(h.app.quit);
+}
+
+#[test]
 fn quit_asks_first_and_keys_act_on_press_only() {
     let mut h = Harness::new(20);
     let release = KeyEvent {

@@ -107,3 +107,49 @@ impl Drop for KillOnDrop {
             .output();
     }
 }
+
+/// At 60x20 only the too-small message is up: `a` and `b` do nothing; enlarged to 80x24, the
+/// same query is on screen and the journal holds no answer.
+#[test]
+fn keys_do_nothing_on_a_too_small_terminal() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!("skipped: tmux is not installed (.ci/run installs it)");
+        return;
+    }
+    let dir = temp_dir("tmux-small");
+    let journal = dir.join("s.jsonl");
+    let session = format!("drivepref-small-{}", std::process::id());
+    let cmd = format!(
+        "NO_COLOR=1 {} run --seed 5 --queries 10 --session {}; sleep 30",
+        bin().display(),
+        journal.display()
+    );
+    tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        &session,
+        "-x",
+        "80",
+        "-y",
+        "24",
+        &cmd,
+    ]);
+    let guard = KillOnDrop(session.clone());
+    let before = wait_for(&session, "query 1 of 10");
+    tmux(&["resize-window", "-t", &session, "-x", "60", "-y", "20"]);
+    wait_for(&session, "too small");
+    for key in ["a", "b", "a"] {
+        tmux(&["send-keys", "-t", &session, key]);
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    tmux(&["resize-window", "-t", &session, "-x", "80", "-y", "24"]);
+    let after = wait_for(&session, "query 1 of 10");
+    assert_eq!(after, before, "the same query, as it was");
+    let text = std::fs::read_to_string(&journal).expect("journal");
+    assert!(
+        !text.contains(r#""type":"answer""#),
+        "no answer was recorded:\n{text}"
+    );
+    drop(guard);
+}

@@ -62,6 +62,9 @@ pub struct App {
     pub status: String,
     /// Suggest stopping once the next answer is expected to teach fewer bits than this.
     pub stop_below_bits: f64,
+    /// The terminal is smaller than the screens need: the too-small message is up, nothing else
+    /// is visible, and every key but quit is ignored.
+    pub too_small: bool,
     pub quit: bool,
 }
 
@@ -72,6 +75,8 @@ pub enum Message {
     Engine(Reply),
     /// Time passed (drives playback).
     Tick,
+    /// The terminal is now this many columns by rows.
+    Resize(u16, u16),
 }
 
 /// An answer the posterior gave less than this probability is flagged, with an offer to undo.
@@ -100,6 +105,7 @@ impl App {
             summary: None,
             status: String::new(),
             stop_below_bits: crate::config::TuiSection::default().stop_below_bits,
+            too_small: false,
             quit: false,
         }
     }
@@ -141,6 +147,10 @@ impl App {
                 Vec::new()
             }
             Message::Engine(reply) => self.on_reply(reply),
+            Message::Resize(width, height) => {
+                self.too_small = width < super::view::MIN_WIDTH || height < super::view::MIN_HEIGHT;
+                Vec::new()
+            }
             Message::Key(key) => {
                 if key.kind != KeyEventKind::Press {
                     return Vec::new();
@@ -193,6 +203,13 @@ impl App {
         if key.modifiers.contains(KeyModifiers::CONTROL) && key.code == KeyCode::Char('c') {
             // Ctrl-C quits at once: every answer is already in the journal.
             self.quit = true;
+            return Vec::new();
+        }
+        if self.too_small {
+            // Only the too-small message is on screen: a key must not answer a hidden question.
+            if key.code == KeyCode::Char('q') {
+                self.quit = true;
+            }
             return Vec::new();
         }
         match self.overlay {

@@ -62,6 +62,8 @@ fn event_loop(
     let mut last_tick = Instant::now();
     let tick = Duration::from_millis(400);
     let mut dirty = true;
+    let size = terminal.size()?;
+    app.update(Message::Resize(size.width, size.height));
     while !app.quit {
         while let Ok(reply) = worker.replies.try_recv() {
             if matches!(reply, Reply::Query(_) | Reply::Likert(_)) {
@@ -86,7 +88,10 @@ fn event_loop(
                     }
                     dirty = true;
                 }
-                TermEvent::Resize(_, _) => dirty = true,
+                TermEvent::Resize(width, height) => {
+                    app.update(Message::Resize(width, height));
+                    dirty = true;
+                }
                 _ => {}
             }
         }
