@@ -330,19 +330,21 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
     for c in &curves {
         let name = plots::label(&plan, c.arm);
         match c.mean.last().filter(|m| m.is_finite()) {
-            Some(last) => println!("{name:<40} runs={:<3} m@{}={last:.4}", c.runs, plan.queries),
-            None => println!("{name:<40} runs=0   (no run finished)"),
+            Some(last) => {
+                super::out!("{name:<40} runs={:<3} m@{}={last:.4}", c.runs, plan.queries)?
+            }
+            None => super::out!("{name:<40} runs=0   (no run finished)")?,
         }
     }
-    println!(
+    super::out!(
         "wall {:.1} s on {} threads; {} of {} runs",
         outcome.wall.as_secs_f64(),
         outcome.threads,
         outcome.results.len(),
         total_runs
-    );
+    )?;
     for p in &written {
-        println!("wrote {}", p.display());
+        super::out!("wrote {}", p.display())?;
     }
     if outcome.cancelled {
         eprintln!("stopped by Ctrl-C: the finished runs are written");

@@ -42,6 +42,6 @@ pub fn run(args: &ExportArgs) -> Result<i32, CliError> {
             serde_json::to_string_pretty(&export).map_err(|e| CliError::Io(e.to_string()))?
         }
     };
-    println!("{}", text.trim_end());
+    super::out!("{}", text.trim_end())?;
     Ok(0)
 }

@@ -58,6 +58,7 @@ pub fn main() -> i32 {
     };
     match result {
         Ok(code) => code,
+        Err(CliError::ClosedPipe) => CliError::ClosedPipe.exit_code(),
         Err(e) => {
             eprintln!("error: {e}");
             e.exit_code()
@@ -74,12 +75,44 @@ pub enum CliError {
     Io(String),
     /// A simulated teacher failed to answer (exit code 2; the journal keeps every answer given).
     Teacher(String),
+    /// Standard output was closed by its reader (`| head`): stop quietly, exit code 141 as a
+    /// Unix tool killed by SIGPIPE.
+    ClosedPipe,
 }
+
+/// An error writing standard output: a closed pipe ends quietly, anything else (a full disk) is
+/// one error line and exit code 1.
+pub fn output_error(e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        CliError::ClosedPipe
+    } else {
+        CliError::Io(format!("cannot write output: {e}"))
+    }
+}
+
+/// Write one line to standard output and flush it, without the panic of `println!`.
+pub fn write_line(args: std::fmt::Arguments<'_>) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_fmt(args)
+        .and_then(|_| out.write_all(b"\n"))
+        .and_then(|_| out.flush())
+        .map_err(output_error)
+}
+
+/// `println!` that returns a `CliError` instead of panicking on a closed pipe or a full disk.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::cli::write_line(format_args!($($arg)*))
+    };
+}
+pub(crate) use out;
 
 impl CliError {
     fn exit_code(&self) -> i32 {
         match self {
             CliError::Input(_) | CliError::Teacher(_) => 2,
+            CliError::ClosedPipe => 141,
             CliError::Io(_) => 1,
         }
     }
@@ -90,6 +123,7 @@ impl std::fmt::Display for CliError {
         match self {
             CliError::Input(e) => write!(f, "{e}"),
             CliError::Io(e) | CliError::Teacher(e) => write!(f, "{e}"),
+            CliError::ClosedPipe => write!(f, "standard output closed"),
         }
     }
 }

@@ -202,7 +202,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
     )
     .map_err(run_error)?;
     if let Some(e) = write_error {
-        return Err(io_err("cannot write output", e));
+        return Err(super::output_error(e));
     }
     let likert = if cfg.oracle.likert {
         let report = oracle::run_likert(
@@ -220,7 +220,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         )
         .map_err(run_error)?;
         if let Some(e) = write_error.take() {
-            return Err(io_err("cannot write output", e));
+            return Err(super::output_error(e));
         }
         Some(report)
     } else {
@@ -250,6 +250,6 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             None => Ok(()),
         })
     };
-    r.map_err(|e| io_err("cannot write output", e))?;
+    r.map_err(super::output_error)?;
     Ok(0)
 }

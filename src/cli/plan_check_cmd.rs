@@ -75,6 +75,6 @@ pub fn run(args: &PlanCheckArgs) -> Result<i32, CliError> {
             )
         })
     };
-    r.map_err(|e| CliError::Io(format!("cannot write output: {e}")))?;
+    r.map_err(super::output_error)?;
     Ok(0)
 }

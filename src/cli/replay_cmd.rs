@@ -25,45 +25,48 @@ pub fn run(args: &ReplayArgs) -> Result<i32, CliError> {
     if args.verify {
         let (mismatches, n) = replay::verify(&shown, &journal)?;
         for m in &mismatches {
-            println!("mismatch: {m}");
+            super::out!("mismatch: {m}")?;
         }
         if mismatches.is_empty() {
-            println!("verified: {n} events");
+            super::out!("verified: {n} events")?;
             return Ok(0);
         }
         return Ok(1);
     }
     let rebuilt = replay::rebuild(&shown, &journal)?;
     if args.text || !super::run_cmd::stdout_is_terminal() {
-        print_text(&journal, &rebuilt);
+        print_text(&journal, &rebuilt)?;
         return Ok(0);
     }
     super::run_cmd::replay_viewer(&shown, &journal, &rebuilt)
 }
 
-fn print_text(journal: &drivepref::session::Journal, r: &replay::Rebuilt) {
+fn print_text(journal: &drivepref::session::Journal, r: &replay::Rebuilt) -> Result<(), CliError> {
     let h = &journal.header;
-    println!(
+    super::out!(
         "{} session, {} answers, seed {}, method {}, started {}",
         h.mode,
         r.history.len(),
         h.seed,
         h.config.oracle.method,
         h.created
-    );
+    )?;
     for (k, (q, a)) in r.history.iter().enumerate() {
         let psi: Vec<String> = q.psi.iter().map(|x| format!("{x:+.3}")).collect();
-        println!(
+        super::out!(
             "query {:>3}  answer={}  psi=[{}]",
             k + 1,
             a.letter(),
             psi.join(", ")
-        );
+        )?;
     }
     for l in &r.likert {
-        println!(
+        super::out!(
             "likert  {}  {}  rating={}",
-            l.scenario, l.condition, l.rating
-        );
+            l.scenario,
+            l.condition,
+            l.rating
+        )?;
     }
+    Ok(())
 }

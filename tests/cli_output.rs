@@ -1,0 +1,80 @@
+//! Writing output through the real binary: a closed pipe (`| head -c0`) ends the program quietly
+//! (exit 0 or 141, as Unix tools do) and a full disk (/dev/full) gives one error line and exit 1;
+//! neither panics.
+
+mod common;
+use common::*;
+use std::process::{Command, Stdio};
+
+fn journal() -> std::path::PathBuf {
+    let dir = temp_dir("output");
+    let path = dir.join("s.jsonl");
+    let o = run(&[
+        "oracle",
+        "--preset",
+        "paper",
+        "--queries",
+        "3",
+        "--session",
+        path.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    path
+}
+
+fn commands(j: &str) -> Vec<Vec<String>> {
+    [
+        vec!["export", j],
+        vec!["export", j, "--format", "json"],
+        vec!["replay", "--text", j],
+        vec!["replay", "--verify", j],
+        vec!["oracle", "--preset", "paper", "--queries", "2"],
+        vec!["plan-check", "--weights", "1"],
+    ]
+    .into_iter()
+    .map(|c| c.into_iter().map(String::from).collect())
+    .collect()
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let j = journal();
+    for args in commands(j.to_str().expect("utf-8")) {
+        let mut child = Command::new(bin())
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn");
+        drop(child.stdout.take()); // the reader goes away, as `| head -c0` does
+        let out = child.wait_with_output().expect("wait");
+        let err = String::from_utf8_lossy(&out.stderr);
+        let code = out.status.code();
+        assert!(
+            matches!(code, Some(0) | Some(141)),
+            "{args:?}: exit {code:?}, {err}"
+        );
+        assert!(err.is_empty(), "{args:?}: quiet, but said: {err}");
+    }
+}
+
+#[test]
+fn a_full_disk_is_one_error_line() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        eprintln!("skipped: no /dev/full on this system");
+        return;
+    };
+    let j = journal();
+    for args in commands(j.to_str().expect("utf-8")) {
+        let out = Command::new(bin())
+            .args(&args)
+            .stdout(full.try_clone().expect("dup"))
+            .stderr(Stdio::piped())
+            .output()
+            .expect("run");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains("cannot write output"), "{args:?}: {err}");
+    }
+}
