@@ -154,6 +154,9 @@ pub struct Resumed {
 /// journal must have been written in (`oracle` or `run`).
 pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, InputError> {
     let shown = path.display().to_string();
+    // One writer at a time: the lock is taken before the journal is read.
+    let mut writer = drivepref::session::JournalWriter::lock_existing(path)
+        .map_err(|e| InputError::new(&shown, format!("cannot resume: {e}")))?;
     let opened = open_readonly(path)?;
     if opened.journal.header.mode != mode {
         return Err(InputError::new(
@@ -171,7 +174,8 @@ pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, In
             "this session has ended; nothing to resume",
         ));
     }
-    let writer = drivepref::session::JournalWriter::reopen(path, opened.journal.valid_len)
+    writer
+        .cut_to(opened.journal.valid_len)
         .map_err(|e| InputError::new(&shown, format!("cannot append: {e}")))?;
     Ok(Resumed {
         config: opened.config,

@@ -45,7 +45,20 @@ impl SessionLog for NullLog {
     }
 }
 
-/// A JSON Lines journal file.
+/// An exclusive advisory lock (flock) on `file`, held until it is closed; WouldBlock if another
+/// process holds it.
+fn lock(file: &File) -> io::Result<()> {
+    match file.try_lock() {
+        Ok(()) => Ok(()),
+        Err(std::fs::TryLockError::WouldBlock) => Err(io::Error::new(
+            io::ErrorKind::WouldBlock,
+            "in use by another drivepref process (it holds the journal's lock)",
+        )),
+        Err(std::fs::TryLockError::Error(e)) => Err(e),
+    }
+}
+
+/// A JSON Lines journal file, locked against other writers while it is open.
 pub struct JournalWriter {
     file: File,
 }
@@ -69,6 +82,8 @@ impl JournalWriter {
         tmp_name.push(format!(".{}.tmp", std::process::id()));
         let tmp = path.with_file_name(tmp_name);
         let file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+        // The lock is on the file itself, so it holds under `path` once linked.
+        lock(&file)?;
         let mut w = JournalWriter { file };
         let written = w.append(header).and_then(|_| {
             // A hard link fails if `path` appeared meanwhile, unlike a rename.
@@ -84,14 +99,21 @@ impl JournalWriter {
         Ok(w)
     }
 
-    /// Open an existing journal to append to (resume). `valid_len` is the byte length of its
-    /// valid part: a torn last line beyond it is cut off first.
-    pub fn reopen(path: &Path, valid_len: u64) -> io::Result<Self> {
+    /// Open an existing journal to append to (resume), holding its lock: one writer at a time.
+    /// Take it *before* reading the journal, so that what is read is what is continued; then
+    /// [`JournalWriter::cut_to`] its valid length. A journal another process holds is
+    /// `ErrorKind::WouldBlock`.
+    pub fn lock_existing(path: &Path) -> io::Result<Self> {
         // Append mode writes at the end whatever the length, so cutting first is safe.
         let file = OpenOptions::new().append(true).open(path)?;
-        file.set_len(valid_len)?;
-        file.sync_all()?;
+        lock(&file)?;
         Ok(JournalWriter { file })
+    }
+
+    /// Cut a torn last line off: keep the first `valid_len` bytes.
+    pub fn cut_to(&mut self, valid_len: u64) -> io::Result<()> {
+        self.file.set_len(valid_len)?;
+        self.file.sync_all()
     }
 
     fn append<T: Serialize>(&mut self, value: &T) -> io::Result<()> {
