@@ -270,3 +270,29 @@ fn acquisition_flag() {
     let o = run(&["oracle", "--acquisition", "regret"]);
     assert_input_error(&o, &["--acquisition", "information or volume"]);
 }
+
+#[test]
+fn resume_refuses_flags_that_would_change_the_run() {
+    let dir = temp_dir("resume-flags");
+    let path = dir.join("s.jsonl");
+    let p = path.to_str().expect("utf-8");
+    for flags in [
+        &["--seed", "3"][..],
+        &["--teacher", "flip:0.1"],
+        &["--queries", "5"],
+        &["--method", "non-active"],
+        &["--config", "/nonexistent"],
+        &["--preset", "paper"],
+        &["--likert"],
+    ] {
+        let mut args = vec!["oracle", "--resume", p];
+        args.extend_from_slice(flags);
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{flags:?}");
+        assert!(
+            stderr(&o).contains("cannot be used with"),
+            "{flags:?}: {}",
+            stderr(&o)
+        );
+    }
+}

@@ -40,8 +40,16 @@ pub struct OracleArgs {
     /// Write the session journal here (a new file).
     #[arg(long, value_name = "PATH", conflicts_with = "resume")]
     session: Option<PathBuf>,
-    /// Continue the interrupted session in this journal (its header gives every setting).
-    #[arg(long, value_name = "PATH")]
+    /// Continue the interrupted session in this journal (its header gives every setting, so
+    /// flags that would change the run are refused with it).
+    #[arg(
+        long,
+        value_name = "PATH",
+        conflicts_with_all = [
+            "method", "teacher", "w_true", "likert", "teacher_timeout",
+            "config", "seed", "queries", "preset", "acquisition",
+        ]
+    )]
     resume: Option<PathBuf>,
     #[command(flatten)]
     engine: EngineArgs,
