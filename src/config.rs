@@ -349,8 +349,7 @@ impl Config {
     /// Read and parse a config file (not yet checked).
     pub fn load(path: &Path) -> Result<(Config, String), InputError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| InputError::new(&shown, format!("cannot read: {e}")))?;
+        let text = crate::input_error::read_regular_text(path)?;
         let cfg: Config =
             toml::from_str(&text).map_err(|e| InputError::from_toml(&shown, &text, &e))?;
         Ok((cfg, text))

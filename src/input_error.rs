@@ -71,6 +71,42 @@ impl fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
+/// Refuse anything but a regular file before opening it: a FIFO would block the open forever,
+/// a device or directory is not a file drivepref wrote.
+pub fn ensure_regular_file(path: &std::path::Path) -> Result<(), InputError> {
+    let shown = path.display().to_string();
+    let meta = std::fs::metadata(path)
+        .map_err(|e| InputError::new(&shown, format!("cannot read: {e}")))?;
+    if meta.is_dir() {
+        Err(InputError::new(&shown, "is a directory, not a file"))
+    } else if !meta.is_file() {
+        Err(InputError::new(
+            &shown,
+            "is not a regular file (a FIFO, device or socket); give a file",
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// The bytes of a regular file (see [`ensure_regular_file`]).
+pub fn read_regular_file(path: &std::path::Path) -> Result<Vec<u8>, InputError> {
+    ensure_regular_file(path)?;
+    std::fs::read(path)
+        .map_err(|e| InputError::new(path.display().to_string(), format!("cannot read: {e}")))
+}
+
+/// The text of a regular file (see [`ensure_regular_file`]).
+pub fn read_regular_text(path: &std::path::Path) -> Result<String, InputError> {
+    let bytes = read_regular_file(path)?;
+    String::from_utf8(bytes).map_err(|e| {
+        InputError::new(
+            path.display().to_string(),
+            format!("cannot read: not UTF-8 text ({e})"),
+        )
+    })
+}
+
 /// 1-based line of a byte offset.
 pub fn line_of_offset(text: &str, offset: usize) -> usize {
     let end = offset.min(text.len());

@@ -263,6 +263,8 @@ fn bad_flags_are_exit_2() {
         (vec!["--runs", "0"], "--runs"),
         (vec!["--teacher", "flip:3"], "--teacher"),
         (vec!["--checkpoints", "10,x"], "--checkpoints"),
+        (vec!["--jobs", "10000"], "per core"),
+        (vec!["--teacher", "persona:brave"], "unknown persona"),
     ] {
         let mut all = vec!["experiment", "--quiet", "--out", "/nonexistent/never"];
         all.extend(args);

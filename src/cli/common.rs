@@ -154,6 +154,8 @@ pub struct Resumed {
 /// journal must have been written in (`oracle` or `run`).
 pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, InputError> {
     let shown = path.display().to_string();
+    // A FIFO would block the open for writing below forever.
+    drivepref::input_error::ensure_regular_file(path)?;
     // One writer at a time: the lock is taken before the journal is read.
     let mut writer = drivepref::session::JournalWriter::lock_existing(path)
         .map_err(|e| InputError::new(&shown, format!("cannot resume: {e}")))?;

@@ -50,7 +50,7 @@ pub struct ExperimentArgs {
     /// Queries at which summary.md reports m, comma-separated (the last query is always added).
     #[arg(long, value_name = "LIST", default_value = "25,50,100")]
     checkpoints: String,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; at most 4 per core).
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
     /// Settings to compare, comma-separated: preset names (default, paper) or config files.
@@ -64,6 +64,9 @@ pub struct ExperimentArgs {
     #[command(flatten)]
     engine: EngineArgs,
 }
+
+/// Worker threads allowed per core (`--jobs`).
+const MAX_JOBS_PER_CORE: usize = 4;
 
 fn parse_list<T>(
     flag: &'static str,
@@ -146,6 +149,17 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
     }
     if args.jobs == Some(0) {
         return Err(InputError::flag("--jobs", "must be ≥ 1"));
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if let Some(j) = args.jobs.filter(|&j| j > MAX_JOBS_PER_CORE * cores) {
+        return Err(InputError::flag(
+            "--jobs",
+            format!(
+                "{j} is more than {} ({MAX_JOBS_PER_CORE} per core on these {cores} cores); \
+                 the runs are CPU-bound, so more threads only wait",
+                MAX_JOBS_PER_CORE * cores
+            ),
+        ));
     }
     let checkpoints = parse_list("--checkpoints", &args.checkpoints, |c| {
         c.parse::<usize>()

@@ -26,8 +26,7 @@ pub fn read_journal(path: &Path) -> Result<Journal, InputError> {
             "is a directory, not a session journal",
         ));
     }
-    let bytes =
-        std::fs::read(path).map_err(|e| InputError::new(&shown, format!("cannot read: {e}")))?;
+    let bytes = crate::input_error::read_regular_file(path)?;
     parse_journal(&shown, &bytes)
 }
 

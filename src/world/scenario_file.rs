@@ -225,8 +225,7 @@ pub fn load_scenario_dir(dir: &Path) -> Result<Vec<NamedScenario>, InputError> {
         .iter()
         .map(|p| {
             let name = p.display().to_string();
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| InputError::new(&name, format!("cannot read: {e}")))?;
+            let text = crate::input_error::read_regular_text(p)?;
             parse_scenario(&name, &text)
         })
         .collect()
