@@ -26,6 +26,7 @@ fn run_within(args: &[&str]) -> Option<(Option<i32>, String)> {
         std::thread::sleep(Duration::from_millis(20));
     }
     let _ = child.kill();
+    let _ = child.wait();
     None
 }
 
