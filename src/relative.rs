@@ -98,6 +98,11 @@ impl RelativeReference {
         }
     }
 
+    /// The scenarios it measures in.
+    pub fn scenarios(&self) -> &[NamedScenario] {
+        &self.scenarios
+    }
+
     /// r of the human controls `u` in the scenario named `name` (None if it is not one of the
     /// reference's scenarios): how the ideal teacher rates a Likert item.
     pub fn relative_of(&self, name: &str, u: &[Control<f64>; HORIZON]) -> Option<f64> {

@@ -44,13 +44,6 @@ pub fn t_half_width(sd: f64, n: usize, level: f64) -> Option<f64> {
     Some(t * sd / (n as f64).sqrt())
 }
 
-/// The 95 % t-based confidence interval (lower, upper) of the mean of `values`.
-pub fn ci95(values: &[f64]) -> Option<(f64, f64)> {
-    let (mean, sd) = mean_sd(values);
-    let h = t_half_width(sd, values.len(), 0.95)?;
-    Some((mean - h, mean + h))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -66,12 +59,14 @@ mod tests {
         let h = t_half_width(0.07, 200, 0.95).expect("defined");
         assert!((h - 1.971957 * 0.07 / 200f64.sqrt()).abs() < 1e-6, "{h}");
         // 1, 2, 3: mean 2, sd 1, n 3: 2 ± 4.302653/√3 = 2 ± 2.484138.
-        let (lo, hi) = ci95(&[1.0, 2.0, 3.0]).expect("defined");
+        let (mean, sd) = mean_sd(&[1.0, 2.0, 3.0]);
+        let h = t_half_width(sd, 3, 0.95).expect("defined");
+        let (lo, hi) = (mean - h, mean + h);
         assert!(
             (lo + 0.484138).abs() < 1e-5 && (hi - 4.484138).abs() < 1e-5,
             "{lo} {hi}"
         );
-        assert!(ci95(&[1.0]).is_none() && t_half_width(1.0, 1, 0.95).is_none());
+        assert!(t_half_width(1.0, 1, 0.95).is_none());
     }
 
     #[test]

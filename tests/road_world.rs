@@ -4,38 +4,9 @@
 
 mod common;
 use common::*;
+use drivepref::world::geometry::footprints_overlap;
 use drivepref::world::limits::PANE_HALF_WIDTH;
-use drivepref::world::road_features::{CAR_LENGTH, CAR_WIDTH};
 use drivepref::world::{QUERY_DIM, QueryVars, World};
-
-/// Whether two footprints (L × W rectangles, each along its own heading) overlap, by the
-/// separating-axis test.
-fn footprints_overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
-    let corners = |s: &[f64; 4]| -> [(f64, f64); 4] {
-        let (sin, cos) = s[2].sin_cos();
-        let (hl, hw) = (CAR_LENGTH / 2.0, CAR_WIDTH / 2.0);
-        [(hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw)]
-            .map(|(l, w)| (s[0] + l * cos - w * sin, s[1] + l * sin + w * cos))
-    };
-    let (ca, cb) = (corners(a), corners(b));
-    for s in [a, b] {
-        let (sin, cos) = s[2].sin_cos();
-        for axis in [(cos, sin), (-sin, cos)] {
-            let project = |c: &[(f64, f64); 4]| {
-                let p: Vec<f64> = c.iter().map(|q| q.0 * axis.0 + q.1 * axis.1).collect();
-                (
-                    p.iter().copied().fold(f64::INFINITY, f64::min),
-                    p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                )
-            };
-            let ((a0, a1), (b0, b1)) = (project(&ca), project(&cb));
-            if a1 < b0 || b1 < a0 {
-                return false;
-            }
-        }
-    }
-    true
-}
 
 #[test]
 fn synthesized_queries_are_plausible_in_every_journal() {

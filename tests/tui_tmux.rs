@@ -30,10 +30,34 @@ fn wait_for(session: &str, needle: &str) -> String {
     }
 }
 
+/// Whether tmux is installed; says why the test is skipped when it is not.
+fn has_tmux() -> bool {
+    let present = Command::new("tmux").arg("-V").output().is_ok();
+    if !present {
+        eprintln!("skipped: tmux is not installed (.ci/run installs it)");
+    }
+    present
+}
+
+/// A detached 80x24 tmux session running `cmd`, killed when the guard drops.
+fn start_80x24(session: &str, cmd: &str) -> KillOnDrop {
+    tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        session,
+        "-x",
+        "80",
+        "-y",
+        "24",
+        cmd,
+    ]);
+    KillOnDrop(session.to_string())
+}
+
 #[test]
 fn answer_undo_and_quit_in_a_real_terminal() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("skipped: tmux is not installed (.ci/run installs it)");
+    if !has_tmux() {
         return;
     }
     let dir = temp_dir("tmux");
@@ -47,18 +71,7 @@ fn answer_undo_and_quit_in_a_real_terminal() {
         journal.display(),
         exit_file.display()
     );
-    tmux(&[
-        "new-session",
-        "-d",
-        "-s",
-        &session,
-        "-x",
-        "80",
-        "-y",
-        "24",
-        &cmd,
-    ]);
-    let guard = KillOnDrop(session.clone());
+    let guard = start_80x24(&session, &cmd);
 
     let s = wait_for(&session, "query 1 of 10");
     assert!(s.contains("+ A ") && s.contains("+ B "), "{s}");
@@ -112,8 +125,7 @@ impl Drop for KillOnDrop {
 /// same query is on screen and the journal holds no answer.
 #[test]
 fn keys_do_nothing_on_a_too_small_terminal() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("skipped: tmux is not installed (.ci/run installs it)");
+    if !has_tmux() {
         return;
     }
     let dir = temp_dir("tmux-small");
@@ -124,18 +136,7 @@ fn keys_do_nothing_on_a_too_small_terminal() {
         bin().display(),
         journal.display()
     );
-    tmux(&[
-        "new-session",
-        "-d",
-        "-s",
-        &session,
-        "-x",
-        "80",
-        "-y",
-        "24",
-        &cmd,
-    ]);
-    let guard = KillOnDrop(session.clone());
+    let guard = start_80x24(&session, &cmd);
     let before = wait_for(&session, "query 1 of 10");
     tmux(&["resize-window", "-t", &session, "-x", "60", "-y", "20"]);
     wait_for(&session, "too small");

@@ -90,6 +90,8 @@ fn parse_list<T>(
 fn settings(args: &ExperimentArgs) -> Result<Vec<(String, ValidConfig)>, InputError> {
     let overrides = OracleOverrides {
         w_true: args.w_true.clone(),
+        likert: args.likert,
+        teacher_timeout: args.teacher_timeout,
         ..OracleOverrides::default()
     };
     let Some(list) = &args.presets else {
@@ -189,16 +191,6 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
             format!("`{t}` judges trajectories; abstract queries have none"),
         ));
     }
-    let teacher_timeout = match args.teacher_timeout {
-        Some(t) if !(t > 0.0 && t <= 86_400.0) => {
-            return Err(InputError::flag(
-                "--teacher-timeout",
-                format!("{t} is not a number of seconds in (0, 86400]"),
-            ));
-        }
-        Some(t) => std::time::Duration::from_secs_f64(t),
-        None => first.oracle.teacher_timeout,
-    };
     let spaces: &[QuerySpace] = if args.abstract_queries {
         &[QuerySpace::Trajectories, QuerySpace::Features]
     } else {
@@ -229,8 +221,8 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
         queries: first.oracle.queries,
         seed: first.engine.seed,
         checkpoints,
-        likert: args.likert || first.oracle.likert,
-        teacher_timeout,
+        likert: first.oracle.likert,
+        teacher_timeout: first.oracle.teacher_timeout,
     })
 }
 

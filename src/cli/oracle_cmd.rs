@@ -127,7 +127,6 @@ fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::R
 }
 
 pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
-    let io_err = |what: &str, e: std::io::Error| CliError::Io(format!("{what}: {e}"));
     let (cfg, mut engine, mut log, pending, rated): (_, _, Box<dyn SessionLog>, _, _) =
         if let Some(path) = &args.resume {
             let r = open_for_resume(path, "oracle")?;
@@ -235,8 +234,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         None
     };
     teaching.finish();
-    oracle::record_end(log.as_mut(), &engine)
-        .map_err(|e| io_err("cannot write the session journal", e))?;
+    oracle::record_end(log.as_mut(), &engine).map_err(|e| run_error(e.into()))?;
     let r = if json {
         let mut line = json!({"summary": summary});
         if let Some(l) = &likert {

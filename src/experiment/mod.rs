@@ -283,7 +283,7 @@ fn run_one(
         let report = oracle::run_likert(
             &engine,
             &mut teaching,
-            &builtin_scenarios(),
+            reference.scenarios(),
             reference,
             &mut NullLog,
             &[],

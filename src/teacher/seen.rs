@@ -1,7 +1,7 @@
 //! What a person watching the lane plot can see of the human car's motion, measured from
 //! positions, headings and speeds over the continuous motion (never from the features).
 
-use crate::world::geometry::{beyond_painted_edge, footprint_gap, motion};
+use crate::world::geometry::{beyond_painted_edge, min_gap_along, motion};
 use crate::world::road::LANE_WIDTH;
 use crate::world::{Road, State};
 use std::f64::consts::FRAC_PI_2;
@@ -32,11 +32,7 @@ impl Seen {
     pub fn watch(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> Self {
         let (hm, om) = (motion(human), motion(other));
         let n = hm.len().max(1) as f64;
-        let min_gap = hm
-            .iter()
-            .zip(&om)
-            .map(|(h, o)| footprint_gap(h, o))
-            .fold(f64::INFINITY, f64::min);
+        let min_gap = min_gap_along(&hm, &om);
         let [lo, hi] = road.painted_edges();
         let beyond_edge = hm
             .iter()

@@ -1,7 +1,7 @@
 //! A teacher at work in one run: answers queries and rates Likert items, in-process or through an
 //! external process.
 
-use super::exec::ExecTeacher;
+use super::exec::{ExecTeacher, Silence};
 use super::persona::Rule;
 use super::{Seen, Teacher, protocol};
 use crate::likert::LikertItem;
@@ -65,6 +65,22 @@ impl Teaching {
         TeacherError(format!("teacher `{}`: {what}: {why}", self.teacher))
     }
 
+    /// An external teacher's reply to `what`, read by `parse`; else the error line naming what
+    /// was received and the `shape` expected.
+    fn read_reply<T>(
+        &self,
+        what: &str,
+        reply: Result<String, Silence>,
+        parse: impl Fn(&str) -> Option<T>,
+        shape: &str,
+    ) -> Result<T, TeacherError> {
+        let line = reply.map_err(|silence| self.fail(what, silence))?;
+        parse(&line).ok_or_else(|| {
+            let received = protocol::quoted(&line);
+            self.fail(what, format!("received {received}, expected {shape}"))
+        })
+    }
+
     /// The answer to query number `index` (1-based).
     pub fn answer(
         &mut self,
@@ -82,19 +98,7 @@ impl Teaching {
             return Err(self.fail(&what, "has no trajectories to show (a feature-space query)"));
         };
         let reply = process.ask(&message.to_string());
-        match reply {
-            Ok(line) => protocol::parse_answer(&line).ok_or_else(|| {
-                self.fail(
-                    &what,
-                    format!(
-                        "received {}, expected {}",
-                        protocol::quoted(&line),
-                        protocol::ANSWER_SHAPE
-                    ),
-                )
-            }),
-            Err(silence) => Err(self.fail(&what, silence)),
-        }
+        self.read_reply(&what, reply, protocol::parse_answer, protocol::ANSWER_SHAPE)
     }
 
     /// The rating 1 … 7 of Likert item `number` (1-based) of `of`. The paper's teachers rate by
@@ -111,19 +115,7 @@ impl Teaching {
         let what = format!("Likert item {number}");
         if let Some(process) = self.process.as_mut() {
             let reply = process.ask(&protocol::likert(number, of, item).to_string());
-            return match reply {
-                Ok(line) => protocol::parse_rating(&line).ok_or_else(|| {
-                    self.fail(
-                        &what,
-                        format!(
-                            "received {}, expected {}",
-                            protocol::quoted(&line),
-                            protocol::RATING_SHAPE
-                        ),
-                    )
-                }),
-                Err(silence) => Err(self.fail(&what, silence)),
-            };
+            return self.read_reply(&what, reply, protocol::parse_rating, protocol::RATING_SHAPE);
         }
         if let Teacher::Persona(p) = self.teacher {
             return Ok(p.rate(&seen(world, item), rng));

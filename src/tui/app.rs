@@ -5,7 +5,6 @@ use super::worker::{QueryView, Reply, Request};
 use crate::config::PlotStyle;
 use crate::likert::{Condition, LikertItem};
 use crate::reward::Answer;
-use crate::stats::one_way_anova;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 /// The screen in front of the user.
@@ -341,26 +340,24 @@ impl App {
 
     /// Mean rating per condition and the ANOVA of rating on condition.
     pub fn summarize(&self) -> LikertSummary {
-        let groups: Vec<Vec<f64>> = Condition::ALL
+        let rated: Vec<(Condition, u8)> = self
+            .likert
             .iter()
-            .map(|c| {
-                self.likert
-                    .iter()
-                    .zip(&self.ratings)
-                    .filter(|(item, r)| item.condition == *c && r.is_some())
-                    .filter_map(|(_, r)| r.map(f64::from))
-                    .collect()
-            })
+            .zip(&self.ratings)
+            .filter_map(|(item, r)| r.map(|r| (item.condition, r)))
             .collect();
+        let stats = crate::likert::LikertStats::of(&rated);
+        // LikertStats lists the conditions in the order of Condition::ALL.
         let means = Condition::ALL
             .iter()
-            .zip(&groups)
-            .map(|(c, g)| (*c, crate::stats::mean_sd(g).0, g.len()))
+            .zip(&stats.means)
+            .map(|(&c, &(_, n, mean))| (c, mean, n))
             .collect();
-        LikertSummary {
-            means,
-            anova: one_way_anova(&groups),
-        }
+        let anova = match (stats.f, stats.df, stats.p) {
+            (Some(f), Some((d1, d2)), Some(p)) => Some((f, d1, d2, p)),
+            _ => None,
+        };
+        LikertSummary { means, anova }
     }
 
     /// The keys that work on the current screen, for the footer.

@@ -88,9 +88,14 @@ pub fn motion(states: &[State<f64>]) -> Vec<State<f64>> {
 
 /// The smallest footprint gap of two cars over their motions (0: they touch).
 pub fn min_gap(human: &[State<f64>], other: &[State<f64>]) -> f64 {
-    motion(human)
+    min_gap_along(&motion(human), &motion(other))
+}
+
+/// The smallest footprint gap of two motions already sampled by [`motion`].
+pub fn min_gap_along(human: &[State<f64>], other: &[State<f64>]) -> f64 {
+    human
         .iter()
-        .zip(&motion(other))
+        .zip(other)
         .map(|(h, o)| footprint_gap(h, o))
         .fold(f64::INFINITY, f64::min)
 }
