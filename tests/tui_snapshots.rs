@@ -310,3 +310,116 @@ fn stopping_advice_and_finishing_early() {
         h.app.screen
     );
 }
+
+/// Cell styles of a screen: the foreground colour of every cell holding `ch`.
+fn colours_of(app: &App, w: u16, h: u16, ch: &str) -> Vec<ratatui::style::Color> {
+    let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
+    t.draw(|f| draw(app, f)).expect("draw");
+    let buf = t.backend().buffer().clone();
+    let mut out = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            if buf[(x, y)].symbol() == ch {
+                out.push(buf[(x, y)].fg);
+            }
+        }
+    }
+    out
+}
+
+/// A query in the paper's world, where cars can reverse and leave the road: in A your car runs
+/// into the slow car ahead and then brakes into reverse; in B it turns right off the road and
+/// out of the plot.
+fn motion_and_contact_query(h: &mut Harness) {
+    use drivepref::tui::picture::Happenings;
+    use drivepref::world::{Trajectory, World};
+    use std::f64::consts::FRAC_PI_2;
+    let world = World::paper();
+    let other = Trajectory::rollout(&world, &[0.0, 0.35, FRAC_PI_2, 0.1], &[[0.0, 0.0]; 5]);
+    let a = Trajectory::rollout(
+        &world,
+        &[0.0, 0.0, FRAC_PI_2, 1.0],
+        &[
+            [0.0, 1.0],
+            [0.0, 1.0],
+            [0.0, -4.0],
+            [0.0, -4.0],
+            [0.0, -4.0],
+        ],
+    );
+    let b = Trajectory::rollout(&world, &[0.13, 0.0, FRAC_PI_2 - 0.6, 1.0], &[[0.0, 1.0]; 5]);
+    let range = drivepref::tui::lane_plot::X_RANGE;
+    let seen_a = Happenings::up_to(&a, &other, 5, range);
+    assert!(seen_a.contact.is_some() && seen_a.human.reverses());
+    let seen_b = Happenings::up_to(&b, &other, 5, range);
+    assert!(seen_b.contact.is_none() && seen_b.human.leaves_pane && !seen_b.human.reverses());
+    let q = h.app.query.as_mut().expect("a query on screen");
+    q.other = other;
+    q.a = a;
+    q.b = b;
+}
+
+#[test]
+fn motion_contact_and_leaving_are_drawn() {
+    for (plot, plot_name) in [(PlotStyle::Ascii, "ascii"), (PlotStyle::Braille, "braille")] {
+        for color in [false, true] {
+            let mut h = Harness::new(20);
+            h.app.plot = plot;
+            h.app.color = color;
+            motion_and_contact_query(&mut h);
+            for (w, ht) in [(80, 24), (120, 40)] {
+                let s = h.screen(w, ht);
+                let (pane_a, pane_b): (String, String) = s
+                    .lines()
+                    .map(|row| {
+                        let cells: Vec<char> = row.chars().collect();
+                        let half = (usize::from(w) - if w >= 110 { 36 } else { 28 }) / 2;
+                        (
+                            cells[..half].iter().collect::<String>() + "\n",
+                            cells[half..2 * half].iter().collect::<String>() + "\n",
+                        )
+                    })
+                    .unzip();
+                let tag = format!("{plot_name} {w}x{ht} color={color}");
+                // A: the contact marker and its note, the reversing steps; both starts apart.
+                assert!(
+                    pane_a.contains('X') && pane_a.contains("X touch"),
+                    "{tag}\n{s}"
+                );
+                assert!(pane_a.contains("~ reverses"), "{tag}\n{s}");
+                assert!(pane_a.contains('*') && pane_a.contains('+'), "{tag}\n{s}");
+                // B: an arrow on the plot's right side where the car leaves it.
+                assert!(
+                    pane_b.contains('>') && pane_b.contains("<> off pane"),
+                    "{tag}\n{s}"
+                );
+                assert!(!pane_b.contains("X touch"), "{tag}\n{s}");
+                // The plain-words line names the contact first.
+                let side = side_text(&s);
+                assert!(
+                    side.contains("A vs B: A touches the other car; B leaves the road; A reverses"),
+                    "{tag}\n{side}"
+                );
+                if plot == PlotStyle::Ascii {
+                    assert!(pane_a.contains('~'), "{tag}\n{s}");
+                    assert!(s.is_ascii(), "{tag}");
+                }
+                if plot == PlotStyle::Braille && !color {
+                    // Without colour the other car's path and the road stay ASCII, apart from
+                    // the braille path of your car.
+                    assert!(pane_a.contains('.') && pane_a.contains('#'), "{tag}\n{s}");
+                    assert!(s.chars().any(|c| ('\u{2801}'..='\u{28ff}').contains(&c)));
+                }
+                if color {
+                    let red = colours_of(&h.app, w, ht, "X");
+                    assert!(red.contains(&ratatui::style::Color::Red), "{tag}");
+                }
+                let name = format!(
+                    "motion_{plot_name}_{}_{w}x{ht}",
+                    if color { "color" } else { "no_color" }
+                );
+                insta::assert_snapshot!(name, s);
+            }
+        }
+    }
+}

@@ -118,7 +118,8 @@ fn interact(
         tui::color_enabled(),
         Some(path.display().to_string()),
     )
-    .with_stop_below(cfg.tui.stop_below_bits);
+    .with_stop_below(cfg.tui.stop_below_bits)
+    .with_step_seconds(cfg.engine.world.dynamics.dt);
     tui::run(task, app).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
     eprintln!("session saved in {}", path.display());
     Ok(0)

@@ -54,6 +54,8 @@ pub struct App {
     pub color: bool,
     /// Where the journal is written (shown to the user).
     pub session_path: Option<String>,
+    /// Seconds per step of the world (`world.dt`), for the time shown under the plots.
+    pub step_seconds: f64,
     pub likert: Vec<LikertItem>,
     pub ratings: Vec<Option<u8>>,
     pub summary: Option<LikertSummary>,
@@ -99,6 +101,7 @@ impl App {
             plot,
             color,
             session_path,
+            step_seconds: crate::world::car::Dynamics::default().dt,
             likert: Vec::new(),
             ratings: Vec::new(),
             summary: None,
@@ -107,6 +110,12 @@ impl App {
             too_small: false,
             quit: false,
         }
+    }
+
+    /// Seconds per step of the world shown (config `world.dt`).
+    pub fn with_step_seconds(mut self, dt: f64) -> Self {
+        self.step_seconds = dt;
+        self
     }
 
     /// The stopping threshold ε, in bits (config `tui.stop_below_bits`).

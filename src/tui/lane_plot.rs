@@ -1,13 +1,17 @@
 //! The lane plot: road edges, lane lines, the other car's path and the human car's path, drawn
-//! in plain ASCII (any terminal, any log) or with braille dots (finer curves).
+//! in plain ASCII (any terminal, any log) or with braille dots (finer curves). Both show what
+//! the motion does ([`super::picture`]): the cars' starts apart (`*` yours, `+` the other's), a
+//! reversing step as `~`, the first contact of the footprints as `X`, and a car beyond the pane's
+//! sides as `<` / `>` on its edge.
 
+use super::picture::{CarHappenings, Happenings, Motion};
 use crate::world::{Road, Trajectory};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
-use ratatui::style::{Color, Style};
+use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols::Marker;
 use ratatui::widgets::Widget;
-use ratatui::widgets::canvas::{Canvas, Line as CanvasLine, Points};
+use ratatui::widgets::canvas::{Canvas, Line as CanvasLine};
 
 /// Lateral extent shown: a little beyond the fences at ±0.26.
 pub const X_RANGE: (f64, f64) = (-0.30, 0.30);
@@ -42,15 +46,49 @@ pub struct LanePlot<'a> {
     pub color: bool,
 }
 
+/// Whose mark a cell holds (its colour).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Ink {
+    Blank,
+    Road,
+    Human,
+    Other,
+    Contact,
+}
+
+/// The glyphs of the plot (README and the help overlay list them).
+pub mod glyph {
+    pub const HUMAN: char = 'o';
+    pub const OTHER: char = 'r';
+    pub const HUMAN_START: char = '*';
+    pub const OTHER_START: char = '+';
+    pub const OTHER_PATH: char = '.';
+    pub const REVERSING: char = '~';
+    pub const CONTACT: char = 'X';
+    pub const OFF_LEFT: char = '<';
+    pub const OFF_RIGHT: char = '>';
+    pub const EDGE: char = '#';
+    pub const LANE_LINE: char = ':';
+}
+
 struct Grid {
     w: usize,
     h: usize,
-    cells: Vec<char>,
+    cells: Vec<(char, Ink)>,
     x: (f64, f64),
     y: (f64, f64),
 }
 
 impl Grid {
+    fn new(w: usize, h: usize, y: (f64, f64)) -> Self {
+        Grid {
+            w,
+            h,
+            cells: vec![(' ', Ink::Blank); w * h],
+            x: X_RANGE,
+            y,
+        }
+    }
     fn col(&self, x: f64) -> Option<usize> {
         let c = (x - self.x.0) / (self.x.1 - self.x.0) * self.w as f64;
         (c >= 0.0 && c < self.w as f64).then_some(c as usize)
@@ -59,10 +97,27 @@ impl Grid {
         let r = (self.y.1 - y) / (self.y.1 - self.y.0) * self.h as f64;
         (r >= 0.0 && r < self.h as f64).then_some(r as usize)
     }
-    fn put(&mut self, x: f64, y: f64, ch: char) {
+    fn put(&mut self, x: f64, y: f64, ch: char, ink: Ink) {
         if let (Some(c), Some(r)) = (self.col(x), self.row(y)) {
-            self.cells[r * self.w + c] = ch;
+            self.cells[r * self.w + c] = (ch, ink);
         }
+    }
+    /// Put `ch` at (x, y); a point beyond the pane's sides puts an arrow at its edge instead.
+    fn put_or_arrow(&mut self, x: f64, y: f64, ch: char, ink: Ink) {
+        if x < self.x.0 {
+            self.put(self.x.0, y, glyph::OFF_LEFT, ink);
+        } else if x >= self.x.1 {
+            let inside = self.x.1 - 1e-9 * (self.x.1 - self.x.0);
+            self.put(inside, y, glyph::OFF_RIGHT, ink);
+        } else {
+            self.put(x, y, ch, ink);
+        }
+    }
+    fn lines(&self) -> Vec<String> {
+        self.cells
+            .chunks(self.w)
+            .map(|row| row.iter().map(|(c, _)| c).collect())
+            .collect()
     }
 }
 
@@ -80,15 +135,78 @@ fn path_char(dx: f64, dy: f64, cw: f64, ch: f64) -> char {
     }
 }
 
-fn trail(grid: &mut Grid, t: &Trajectory, step: usize, pick: impl Fn(f64, f64) -> char) {
-    for k in 0..step.min(t.states.len() - 1) {
+/// The path of `t` up to `step`; a reversing step is drawn with [`glyph::REVERSING`], and a
+/// stretch beyond the pane's sides as arrows on its edge.
+fn trail(
+    grid: &mut Grid,
+    t: &Trajectory,
+    seen: &CarHappenings,
+    ink: Ink,
+    pick: impl Fn(f64, f64) -> char,
+) {
+    for (k, how) in seen.steps.iter().enumerate() {
         let (a, b) = (t.states[k], t.states[k + 1]);
-        let ch = pick(b[0] - a[0], b[1] - a[1]);
+        let ch = match how {
+            Motion::Reversing => glyph::REVERSING,
+            _ => pick(b[0] - a[0], b[1] - a[1]),
+        };
         for i in 0..=16 {
             let f = i as f64 / 16.0;
-            grid.put(a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), ch);
+            grid.put_or_arrow(a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), ch, ink);
         }
     }
+}
+
+/// Which layers the character grid holds: all of them (ASCII), or only what braille dots
+/// cannot tell apart without colour.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Layers {
+    /// Road, both paths and every mark.
+    All,
+    /// Road, the other car's path and every mark; the human path is braille.
+    AllButHumanPath,
+    /// The marks only (cars, starts, contact, arrows); paths and road are braille in colour.
+    MarksOnly,
+}
+
+fn grid(p: &LanePlot<'_>, w: usize, h: usize, layers: Layers) -> Grid {
+    let mut grid = Grid::new(w, h, p.y_range);
+    let dy = (grid.y.1 - grid.y.0) / h as f64;
+    let seen = Happenings::up_to(p.human, p.other, p.step, X_RANGE);
+    if layers != Layers::MarksOnly {
+        for r in 0..h {
+            let y = grid.y.1 - (r as f64 + 0.5) * dy;
+            if r % 2 == 0 {
+                for x in p.road.lane_lines() {
+                    grid.put(x, y, glyph::LANE_LINE, Ink::Road);
+                }
+            }
+            for x in p.road.painted_edges() {
+                grid.put(x, y, glyph::EDGE, Ink::Road);
+            }
+        }
+        trail(&mut grid, p.other, &seen.other, Ink::Other, |_, _| {
+            glyph::OTHER_PATH
+        });
+    }
+    if layers == Layers::All {
+        let (cw, ch) = ((X_RANGE.1 - X_RANGE.0) / w as f64, dy);
+        trail(&mut grid, p.human, &seen.human, Ink::Human, |dx, dy| {
+            path_char(dx, dy, cw, ch)
+        });
+    }
+    let step = p.step.min(p.human.states.len() - 1);
+    let (o0, h0) = (p.other.states[0], p.human.states[0]);
+    grid.put_or_arrow(o0[0], o0[1], glyph::OTHER_START, Ink::Other);
+    grid.put_or_arrow(h0[0], h0[1], glyph::HUMAN_START, Ink::Human);
+    let o = p.other.states[step];
+    grid.put_or_arrow(o[0], o[1], glyph::OTHER, Ink::Other);
+    let hs = p.human.states[step];
+    grid.put_or_arrow(hs[0], hs[1], glyph::HUMAN, Ink::Human);
+    if let Some(c) = seen.contact {
+        grid.put(c.at.0, c.at.1, glyph::CONTACT, Ink::Contact);
+    }
+    grid
 }
 
 /// The plot as lines of plain ASCII.
@@ -97,113 +215,108 @@ pub fn ascii_lines(p: &LanePlot<'_>, width: u16, height: u16) -> Vec<String> {
     if w == 0 || h == 0 {
         return Vec::new();
     }
-    let mut grid = Grid {
-        w,
-        h,
-        cells: vec![' '; w * h],
-        x: X_RANGE,
-        y: p.y_range,
-    };
-    let dy = (grid.y.1 - grid.y.0) / h as f64;
-    for r in 0..h {
-        let y = grid.y.1 - (r as f64 + 0.5) * dy;
-        if r % 2 == 0 {
-            for x in p.road.lane_lines() {
-                grid.put(x, y, ':');
-            }
+    grid(p, w, h, Layers::All).lines()
+}
+
+fn style(ink: Ink, color: bool) -> Style {
+    if !color {
+        return Style::default();
+    }
+    match ink {
+        Ink::Blank => Style::default(),
+        Ink::Road => Style::default().fg(Color::DarkGray),
+        Ink::Human => Style::default().fg(Color::Yellow),
+        Ink::Other => Style::default().fg(Color::Cyan),
+        Ink::Contact => Style::default().fg(Color::Red).add_modifier(Modifier::BOLD),
+    }
+}
+
+/// Write the grid's non-blank cells over `buf`: always the marks, and the road and the other
+/// path only where nothing is drawn yet (so braille paths show through).
+fn overlay(grid: &Grid, area: Rect, buf: &mut Buffer, color: bool) {
+    for (i, (ch, ink)) in grid.cells.iter().enumerate() {
+        if *ink == Ink::Blank {
+            continue;
         }
-        for x in p.road.painted_edges() {
-            grid.put(x, y, '#');
+        let (c, r) = ((i % grid.w) as u16, (i / grid.w) as u16);
+        let cell = &mut buf[(area.x + c, area.y + r)];
+        let is_mark = !matches!(ch, &glyph::EDGE | &glyph::LANE_LINE | &glyph::OTHER_PATH);
+        let empty = matches!(cell.symbol(), " " | "\u{2800}");
+        if is_mark || empty {
+            cell.set_char(*ch).set_style(style(*ink, color));
         }
     }
-    let (cw, ch) = ((X_RANGE.1 - X_RANGE.0) / w as f64, dy);
-    trail(&mut grid, p.other, p.step, |_, _| '.');
-    trail(&mut grid, p.human, p.step, |dx, dy| {
-        path_char(dx, dy, cw, ch)
-    });
-    let step = p.step.min(p.human.states.len() - 1);
-    for t in [p.other, p.human] {
-        grid.put(t.states[0][0], t.states[0][1], '*');
-    }
-    let o = p.other.states[step];
-    grid.put(o[0], o[1], 'r');
-    let hs = p.human.states[step];
-    grid.put(hs[0], hs[1], 'o');
-    grid.cells
-        .chunks(w)
-        .map(|row| row.iter().collect())
-        .collect()
 }
 
 impl Widget for LanePlot<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
+        let (w, h) = (usize::from(area.width), usize::from(area.height));
+        if w == 0 || h == 0 {
+            return;
+        }
         if self.braille {
             self.render_braille(area, buf);
             return;
         }
-        let lines = ascii_lines(&self, area.width, area.height);
-        for (r, line) in lines.iter().enumerate() {
-            for (c, ch) in line.chars().enumerate() {
-                let style = if !self.color {
-                    Style::default()
-                } else {
-                    match ch {
-                        '#' => Style::default().fg(Color::DarkGray),
-                        ':' => Style::default().fg(Color::DarkGray),
-                        'o' | '|' | '/' | '\\' | '-' => Style::default().fg(Color::Yellow),
-                        'r' | '.' => Style::default().fg(Color::Cyan),
-                        _ => Style::default(),
-                    }
-                };
-                buf[(area.x + c as u16, area.y + r as u16)]
-                    .set_char(ch)
-                    .set_style(style);
-            }
+        let grid = grid(&self, w, h, Layers::All);
+        for (i, (ch, ink)) in grid.cells.iter().enumerate() {
+            let (c, r) = ((i % w) as u16, (i / w) as u16);
+            buf[(area.x + c, area.y + r)]
+                .set_char(*ch)
+                .set_style(style(*ink, self.color));
         }
     }
 }
 
 impl LanePlot<'_> {
+    /// Braille dots for the paths (and, in colour, the road); the marks, and without colour the
+    /// road and the other car's path, as ASCII over them, so the two cars stay apart without
+    /// colour.
     fn render_braille(&self, area: Rect, buf: &mut Buffer) {
         let (y0, y1) = self.y_range;
-        let color = |c: Color| if self.color { c } else { Color::Reset };
         let step = self.step.min(self.human.states.len() - 1);
+        let color = self.color;
         Canvas::default()
             .marker(Marker::Braille)
             .x_bounds([X_RANGE.0, X_RANGE.1])
             .y_bounds([y0, y1])
             .paint(|ctx| {
-                for x in self.road.painted_edges() {
-                    ctx.draw(&CanvasLine::new(x, y0, x, y1, color(Color::DarkGray)));
-                }
-                for x in self.road.lane_lines() {
-                    let n = 24;
-                    for i in (0..n).step_by(2) {
-                        let a = y0 + (y1 - y0) * i as f64 / n as f64;
-                        let b = y0 + (y1 - y0) * (i + 1) as f64 / n as f64;
-                        ctx.draw(&CanvasLine::new(x, a, x, b, color(Color::DarkGray)));
+                if color {
+                    for x in self.road.painted_edges() {
+                        ctx.draw(&CanvasLine::new(x, y0, x, y1, Color::DarkGray));
                     }
-                }
-                for (t, c) in [(self.other, Color::Cyan), (self.human, Color::Yellow)] {
+                    for x in self.road.lane_lines() {
+                        let n = 24;
+                        for i in (0..n).step_by(2) {
+                            let a = y0 + (y1 - y0) * i as f64 / n as f64;
+                            let b = y0 + (y1 - y0) * (i + 1) as f64 / n as f64;
+                            ctx.draw(&CanvasLine::new(x, a, x, b, Color::DarkGray));
+                        }
+                    }
                     for k in 0..step {
-                        let (a, b) = (t.states[k], t.states[k + 1]);
-                        ctx.draw(&CanvasLine::new(a[0], a[1], b[0], b[1], color(c)));
+                        let (a, b) = (self.other.states[k], self.other.states[k + 1]);
+                        ctx.draw(&CanvasLine::new(a[0], a[1], b[0], b[1], Color::Cyan));
                     }
                 }
-                ctx.layer();
-                let o = self.other.states[step];
-                let h = self.human.states[step];
-                ctx.print(o[0], o[1], "r");
-                ctx.print(h[0], h[1], "o");
-                ctx.draw(&Points {
-                    coords: &[
-                        (self.other.states[0][0], self.other.states[0][1]),
-                        (self.human.states[0][0], self.human.states[0][1]),
-                    ],
-                    color: color(Color::White),
-                });
+                let ink = if color { Color::Yellow } else { Color::Reset };
+                for k in 0..step {
+                    let (a, b) = (self.human.states[k], self.human.states[k + 1]);
+                    ctx.draw(&CanvasLine::new(a[0], a[1], b[0], b[1], ink));
+                }
             })
             .render(area, buf);
+        let layers = if color {
+            Layers::MarksOnly
+        } else {
+            Layers::AllButHumanPath
+        };
+        let grid = grid(
+            self,
+            usize::from(area.width),
+            usize::from(area.height),
+            layers,
+        );
+        overlay(&grid, area, buf, color);
     }
 }
 

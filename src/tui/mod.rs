@@ -5,7 +5,9 @@
 //! below it knows a terminal exists (the binary only checks that there is one before starting).
 
 pub mod app;
+pub mod explain;
 pub mod lane_plot;
+pub mod picture;
 pub mod replay;
 pub mod view;
 pub mod worker;

@@ -1,10 +1,11 @@
 //! Drawing. `draw` takes the model by shared reference: it cannot change state.
 
 use super::app::{App, Overlay, Screen};
-use super::lane_plot::{LanePlot, y_range};
+use super::explain::describe_difference;
+use super::lane_plot::{LanePlot, X_RANGE, y_range};
+use super::picture::Happenings;
 use crate::likert::Condition;
-use crate::reward::Weights;
-use crate::world::{Road, WorldModel};
+use crate::world::Road;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Modifier, Style};
@@ -147,7 +148,12 @@ fn draw_plot_pane(
     let b = block(title);
     let inner = b.inner(pane);
     frame.render_widget(b, pane);
-    let [plot, legend] = Layout::vertical([Constraint::Min(3), Constraint::Length(1)]).areas(inner);
+    let [plot, legend, note] = Layout::vertical([
+        Constraint::Min(3),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(inner);
     frame.render_widget(
         LanePlot {
             road,
@@ -160,11 +166,16 @@ fn draw_plot_pane(
         },
         plot,
     );
-    let t = app.playback.step as f64 * 0.2;
+    let t = app.playback.step as f64 * app.step_seconds;
     let state = if app.playback.playing { ">" } else { " " };
     frame.render_widget(
         Paragraph::new(format!("o you r other {state}t={t:.1}s")),
         legend,
+    );
+    let seen = Happenings::up_to(human, other, app.playback.step, X_RANGE);
+    frame.render_widget(
+        Paragraph::new(seen.note(app.step_seconds)).style(bold(app)),
+        note,
     );
 }
 
@@ -190,26 +201,6 @@ pub fn weight_bar(mean: f64, sd: f64, width: usize) -> String {
         .collect()
 }
 
-/// Plain words for how A and B differ, from the two largest entries of ψ = Φ(A) − Φ(B).
-pub fn describe_difference(world: WorldModel, psi: &Weights) -> String {
-    let mut idx: Vec<usize> = (0..world.feature_count()).collect();
-    idx.sort_by(|a, b| psi[*b].abs().total_cmp(&psi[*a].abs()));
-    let phrase = |i: usize| -> Option<String> {
-        let v = psi[i];
-        if v.abs() < 0.05 {
-            return None;
-        }
-        let (more, less) = if v > 0.0 { ("A", "B") } else { ("B", "A") };
-        Some(world.more_of(i, more, less))
-    };
-    let parts: Vec<String> = idx.iter().take(2).filter_map(|i| phrase(*i)).collect();
-    if parts.is_empty() {
-        "A and B are almost the same.".to_string()
-    } else {
-        format!("{}.", parts.join("; "))
-    }
-}
-
 fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
     let b = block("your reward so far");
     let inner = b.inner(area);
@@ -229,7 +220,7 @@ fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
         lines.push(Line::raw(""));
         lines.push(Line::raw(format!(
             "A vs B: {}",
-            describe_difference(q.world, &q.query.psi)
+            describe_difference(&Road::default(), &q.a, &q.b, &q.other)
         )));
         lines.push(Line::raw(""));
     }
@@ -396,15 +387,22 @@ pub const HELP: [(&str, &str); 13] = [
     ("y / n", "confirm / cancel quitting"),
 ];
 
+/// What the lane plots draw, for the help overlay.
+pub const PLOT_LEGEND: [&str; 3] = [
+    "o your car, r the other; * your start, + its start;",
+    "~ a step backwards; X where the cars first touch;",
+    "< > a car beyond the side of the plot.",
+];
+
 fn draw_help(frame: &mut Frame, area: Rect) {
-    let r = centered(area, 60, HELP.len() as u16 + 7);
+    let r = centered(area, 60, (HELP.len() + PLOT_LEGEND.len()) as u16 + 6);
     frame.render_widget(Clear, r);
     let mut lines = vec![
         Line::raw("Which of the two trajectories, A or B, drives more"),
         Line::raw("the way you want a car to drive?"),
-        Line::raw("o is your car, r the other car, * where they start."),
-        Line::raw(""),
     ];
+    lines.extend(PLOT_LEGEND.iter().map(|l| Line::raw(*l)));
+    lines.push(Line::raw(""));
     for (k, what) in HELP {
         lines.push(Line::raw(format!("  {k:<8} {what}")));
     }

@@ -51,17 +51,4 @@ impl WorldModel {
             WorldModel::Road => &super::road_features::ROAD_FEATURE_KEYS,
         }
     }
-
-    /// Plain words for "A has more of feature i than B" (`more` = the trajectory with more).
-    pub fn more_of(self, i: usize, more: &str, less: &str) -> String {
-        match (self, i) {
-            (_, 0) => format!("{more} gets nearer the road edge"),
-            (_, 1) => format!("{more} keeps to a lane centre"),
-            (WorldModel::Paper, 2) => format!("{less} keeps closer to the speed limit"),
-            (WorldModel::Road, 2) => format!("{more} drives faster"),
-            (_, 3) => format!("{more} points along the road"),
-            (_, 4) => format!("{more} gets closer to the other car"),
-            _ => format!("{less} keeps a more moderate speed"),
-        }
-    }
 }
