@@ -5,6 +5,7 @@ use crate::optim;
 use crate::plan::plan_robust;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
+use crate::session::LikertRecord;
 use crate::world::scenario::NamedScenario;
 use crate::world::{Bounds, Control, HORIZON, Trajectory, World};
 
@@ -13,9 +14,9 @@ use crate::world::{Bounds, Control, HORIZON, Trajectory, World};
 pub enum Condition {
     /// w* = E[w], the learned weights.
     Learned,
-    /// w1 = w* + N(0, (0.1‖w*‖)²): a slight perturbation.
+    /// w1 = w* + N(0, (0.1‖w*‖)²), the noise doubled until visible: a slight perturbation.
     Slight,
-    /// w2 = w* + N(0, ‖w*‖²): a large perturbation.
+    /// w2 = w* + N(0, ‖w*‖²), the noise doubled until visible: a large perturbation.
     Large,
 }
 
@@ -55,8 +56,13 @@ pub struct LikertItem {
 /// Smallest largest-distance (road units) between a perturbed trajectory and the learned one
 /// for the difference to count as visible (a car is 0.15 long; a lane 0.13 wide).
 pub const VISIBLE_DISTANCE: f64 = 0.03;
-/// Perturbations tried per scenario before taking the most different one.
+/// Perturbations tried per scenario and condition before the item is dropped.
 pub const MAX_DRAWS: usize = 30;
+/// Draws at one noise level: after each [`DRAWS_PER_LEVEL`] draws without a visible difference
+/// the standard deviation doubles (×1, ×2, ×4), so a slight perturbation is the slightest that
+/// can be seen. The paper's σ = 0.1‖w*‖ alone almost never moves the road world's robust plan
+/// visibly (measured: every w1 item of a 2-answer session stayed within 0.03).
+pub const DRAWS_PER_LEVEL: usize = 10;
 
 /// The trajectory optimal for `w` in `scenario`, by the robust planner (many starts, the best
 /// kept): a learned reward is only as good as the trajectory it produces.
@@ -71,9 +77,21 @@ pub fn optimal_trajectory(
     (u, scenario.scenario.human_trajectory(world, &u))
 }
 
+/// The items of one Likert phase, and the perturbations left out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LikertPlan {
+    /// In blinded random order.
+    pub items: Vec<LikertItem>,
+    /// (scenario, condition) of each perturbation whose trajectory stayed within
+    /// [`VISIBLE_DISTANCE`] of w*'s in all [`MAX_DRAWS`] draws: it would look the same as w*'s,
+    /// so it is not shown (the summary says how many).
+    pub dropped: Vec<(String, Condition)>,
+}
+
 /// The items of the phase in a blinded random order: per scenario, w* and two perturbations
-/// resampled until their trajectory differs visibly from w*'s (as the paper does), at most
-/// [`MAX_DRAWS`] times.
+/// resampled until their trajectory differs visibly from w*'s (as the paper does), with the
+/// noise doubled every [`DRAWS_PER_LEVEL`] draws, at most [`MAX_DRAWS`] times; a perturbation
+/// that never does is dropped.
 pub fn build_items(
     world: &World,
     bounds: &Bounds,
@@ -81,11 +99,12 @@ pub fn build_items(
     learned: &Weights,
     seed: u64,
     settings: &optim::Settings,
-) -> Vec<LikertItem> {
+) -> LikertPlan {
     let mut rng = Stream::new(seed, Purpose::Likert, 0);
     let scale = norm(learned).max(1e-6);
     let dim = world.feature_count();
     let mut items = Vec::new();
+    let mut dropped = Vec::new();
     for sc in scenarios {
         let other = sc.scenario.other_trajectory(world);
         let (controls, base) = optimal_trajectory(world, bounds, sc, learned, settings);
@@ -98,9 +117,9 @@ pub fn build_items(
             other: other.clone(),
         });
         for cond in [Condition::Slight, Condition::Large] {
-            let mut best: Option<(f64, Weights, [Control<f64>; HORIZON], Trajectory)> = None;
-            let sd = cond.noise_scale() * scale;
-            for _ in 0..MAX_DRAWS {
+            let mut visible = None;
+            for draw in 0..MAX_DRAWS {
+                let sd = cond.noise_scale() * scale * f64::from(1u32 << (draw / DRAWS_PER_LEVEL));
                 let w: Weights = std::array::from_fn(|i| {
                     if i < dim {
                         learned[i] + sd * rng.normal()
@@ -109,29 +128,102 @@ pub fn build_items(
                     }
                 });
                 let (u, t) = optimal_trajectory(world, bounds, sc, &w, settings);
-                let d = t.max_distance(&base);
-                if best.as_ref().is_none_or(|(bd, ..)| d > *bd) {
-                    best = Some((d, w, u, t));
-                }
-                if d >= VISIBLE_DISTANCE {
+                if t.max_distance(&base) >= VISIBLE_DISTANCE {
+                    visible = Some((w, u, t));
                     break;
                 }
             }
-            if let Some((_, w, controls, t)) = best {
-                items.push(LikertItem {
+            match visible {
+                Some((w, controls, t)) => items.push(LikertItem {
                     scenario: sc.clone(),
                     condition: cond,
                     weights: w,
                     controls,
                     human: t,
                     other: other.clone(),
-                });
+                }),
+                None => dropped.push((sc.name.clone(), cond)),
             }
         }
     }
     rng.shuffle(&mut items);
-    items
+    LikertPlan { items, dropped }
 }
+
+impl LikertItem {
+    /// The journal's record of rating this item, the `index`-th (0-based) of its phase.
+    pub fn record(&self, index: usize, rating: u8, response_ms: f64) -> LikertRecord {
+        LikertRecord {
+            item: Some(index + 1),
+            scenario: self.scenario.name.clone(),
+            condition: self.condition.name().into(),
+            weights: self.weights,
+            rating,
+            response_ms,
+        }
+    }
+
+    /// Whether `rec` is a rating of this item as the `index`-th (0-based) of its phase: the same
+    /// position, scenario, condition and weights, and a rating on the scale. Else what differs.
+    pub fn check_record(&self, index: usize, rec: &LikertRecord) -> Result<(), String> {
+        let number = index + 1;
+        if !RATING_SCALE.contains(&rec.rating) {
+            return Err(format!(
+                "Likert rating {number} is {}, outside the scale 1-7",
+                rec.rating
+            ));
+        }
+        if rec.item.is_some_and(|i| i != number) {
+            return Err(format!(
+                "Likert rating {number} names item {}",
+                rec.item.unwrap_or(0)
+            ));
+        }
+        if rec.scenario != self.scenario.name || rec.condition != self.condition.name() {
+            return Err(format!(
+                "Likert rating {number} is of {} {}, but item {number} is {} {}",
+                rec.scenario,
+                rec.condition,
+                self.scenario.name,
+                self.condition.name()
+            ));
+        }
+        let close = rec
+            .weights
+            .iter()
+            .zip(&self.weights)
+            .all(|(a, b)| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs())));
+        if !close {
+            return Err(format!(
+                "Likert rating {number} ({} {}): the weights differ",
+                rec.scenario, rec.condition
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl LikertPlan {
+    /// Check the ratings a journal already holds against these items: they rate the first
+    /// items, in order (an undone rating is gone from `given`).
+    pub fn check_given(&self, given: &[LikertRecord]) -> Result<(), String> {
+        if given.len() > self.items.len() {
+            return Err(format!(
+                "{} Likert ratings for {} items",
+                given.len(),
+                self.items.len()
+            ));
+        }
+        for (i, (item, rec)) in self.items.iter().zip(given).enumerate() {
+            item.check_record(i, rec)
+                .map_err(|e| format!("{e} (not the item this session rebuilds)"))?;
+        }
+        Ok(())
+    }
+}
+
+/// The Likert scale: 1 (not at all how I want a car to drive) … 7 (exactly).
+pub const RATING_SCALE: std::ops::RangeInclusive<u8> = 1..=7;
 
 impl Condition {
     /// The condition named `w*`, `w1` or `w2`.
@@ -218,7 +310,7 @@ mod tests {
         let world = World::default();
         let scenarios = builtin_scenarios();
         let w = crate::config::PAPER_W_TRUE;
-        let items = build_items(
+        let plan = build_items(
             &world,
             &Bounds::default(),
             &scenarios,
@@ -226,16 +318,21 @@ mod tests {
             4,
             &optim::Settings::default(),
         );
-        assert_eq!(items.len(), 3 * scenarios.len());
+        let items = &plan.items;
+        assert_eq!(items.len() + plan.dropped.len(), 3 * scenarios.len());
         for sc in &scenarios {
             for c in Condition::ALL {
-                assert_eq!(
-                    items
-                        .iter()
-                        .filter(|i| i.scenario.name == sc.name && i.condition == c)
-                        .count(),
-                    1
-                );
+                let shown = items
+                    .iter()
+                    .filter(|i| i.scenario.name == sc.name && i.condition == c)
+                    .count();
+                let dropped = plan
+                    .dropped
+                    .iter()
+                    .filter(|(n, dc)| *n == sc.name && *dc == c)
+                    .count();
+                assert_eq!(shown + dropped, 1, "{} {}", sc.name, c.name());
+                assert!(c != Condition::Learned || shown == 1);
             }
         }
         let first_three: Vec<_> = items
@@ -248,7 +345,15 @@ mod tests {
             !sorted || items[0].condition != Condition::Learned,
             "order is shuffled"
         );
-        // The large perturbation moves the car visibly in most scenarios.
+        // Every perturbation shown differs visibly from w*'s trajectory; the large one is shown
+        // in most scenarios.
+        for i in items.iter().filter(|i| i.condition != Condition::Learned) {
+            let base = items
+                .iter()
+                .find(|b| b.scenario.name == i.scenario.name && b.condition == Condition::Learned)
+                .expect("w* item");
+            assert!(base.human.max_distance(&i.human) >= VISIBLE_DISTANCE);
+        }
         let visible = items
             .iter()
             .filter(|i| i.condition == Condition::Large)
@@ -307,27 +412,27 @@ mod tests {
             let w = w.map(|x| x / n);
             let scenarios = builtin_scenarios();
             let settings = crate::query::SynthesisConfig::default().planner;
-            let items = build_items(&world, &world.bounds(), &scenarios, &w, 7, &settings);
+            let items = build_items(&world, &world.bounds(), &scenarios, &w, 7, &settings).items;
             for sc in &scenarios {
                 let reward = |c: Condition| {
                     let item = items
                         .iter()
-                        .find(|i| i.scenario.name == sc.name && i.condition == c)
-                        .expect("item");
-                    crate::world::features::reward(
+                        .find(|i| i.scenario.name == sc.name && i.condition == c)?;
+                    Some(crate::world::features::reward(
                         &w,
                         &world.features(&item.human.states, &item.other.states),
-                    )
+                    ))
                 };
-                let best = reward(Condition::Learned);
+                let best = reward(Condition::Learned).expect("w* is always shown");
                 for c in [Condition::Slight, Condition::Large] {
+                    // A perturbation that never differed visibly is not shown.
+                    let Some(r) = reward(c) else { continue };
                     assert!(
-                        best >= reward(c) - 1e-9,
-                        "{} world, {}: w* {best} < {} {}",
+                        best >= r - 1e-9,
+                        "{} world, {}: w* {best} < {} {r}",
                         world.model.name(),
                         sc.name,
                         c.name(),
-                        reward(c)
                     );
                 }
             }

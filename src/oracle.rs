@@ -184,6 +184,8 @@ pub struct LikertReport {
     pub stats: LikertStats,
     /// w* items whose trajectory breaks one of the teacher's hard rules.
     pub rules_broken: usize,
+    /// Perturbations not shown: no visible difference from w*'s trajectory.
+    pub dropped: usize,
     /// Every item with its rating, in the order rated.
     #[serde(skip)]
     pub rated: Vec<RatedItem>,
@@ -199,10 +201,16 @@ pub struct RatedItem {
 }
 
 impl LikertReport {
-    /// `likert: n=30 w*=… w1=… w2=… F=… df=2,27 p=… rules_broken=0`.
+    /// `likert: n=30 w*=… w1=… w2=… F=… df=2,27 p=… rules_broken=0`, and `dropped=K` when K
+    /// perturbations were not shown.
     pub fn line(&self) -> String {
+        let dropped = if self.dropped > 0 {
+            format!(" dropped={}", self.dropped)
+        } else {
+            String::new()
+        };
         format!(
-            "likert: {} rules_broken={}",
+            "likert: {} rules_broken={}{dropped}",
             self.stats.line(),
             self.rules_broken
         )
@@ -210,21 +218,22 @@ impl LikertReport {
 }
 
 /// The Likert phase with `teacher` rating each item of `scenarios` for the learned w* = E[w]
-/// (Sec. VII), every rating recorded in `log` before the next is asked. `given` are the ratings a
-/// resumed journal already holds: they must be the first items, in order, and are not asked
-/// again.
+/// (Sec. VII), every rating recorded in `log` before the next is asked. `resumed` is what a
+/// resumed journal already holds of the phase: whether it began (its `phase` event is written)
+/// and the ratings given, which must be the first items, in order, and are not asked again.
 pub fn run_likert(
     engine: &Elicitation,
     teacher: &mut Teaching,
     scenarios: &[NamedScenario],
     reference: &RelativeReference,
     log: &mut dyn SessionLog,
-    given: &[LikertRecord],
+    resumed: (bool, &[LikertRecord]),
     mut on_rating: impl FnMut(&RatedItem, usize, usize),
 ) -> Result<LikertReport, RunError> {
+    let (begun, given) = resumed;
     let cfg = engine.config();
     let learned = engine.samples().mean();
-    let items = build_items(
+    let plan = build_items(
         &cfg.world,
         &cfg.bounds,
         scenarios,
@@ -232,40 +241,27 @@ pub fn run_likert(
         cfg.seed,
         &cfg.synthesis.planner,
     );
-    let mut rated = Vec::with_capacity(items.len());
-    for (i, g) in given.iter().enumerate() {
-        let item = items
-            .get(i)
-            .filter(|it| it.scenario.name == g.scenario && it.condition.name() == g.condition);
-        let Some(item) = item else {
-            return Err(RunError::Inconsistent(format!(
-                "Likert rating {} ({} {}) is not the item this session rebuilds",
-                i + 1,
-                g.scenario,
-                g.condition
-            )));
-        };
-        rated.push(RatedItem {
+    plan.check_given(given).map_err(RunError::Inconsistent)?;
+    let items = &plan.items;
+    let mut rated: Vec<RatedItem> = items
+        .iter()
+        .zip(given)
+        .map(|(item, g)| RatedItem {
             item: item.clone(),
             rating: g.rating,
             broken: teacher.broken_rules(&cfg.world, item),
-        });
-    }
-    if given.is_empty() {
+        })
+        .collect();
+    if !begun {
         log.record(&Event::Phase {
             phase: "likert".into(),
+            scenarios: Some(scenarios.to_vec()),
         })?;
     }
     for (i, item) in items.iter().enumerate().skip(given.len()) {
         let mut rng = rating_stream(cfg.seed, i);
         let rating = teacher.rate(&cfg.world, i + 1, items.len(), item, reference, &mut rng)?;
-        log.record(&Event::Likert(LikertRecord {
-            scenario: item.scenario.name.clone(),
-            condition: item.condition.name().into(),
-            weights: item.weights,
-            rating,
-            response_ms: 0.0,
-        }))?;
+        log.record(&Event::Likert(item.record(i, rating, 0.0)))?;
         rated.push(RatedItem {
             item: item.clone(),
             rating,
@@ -281,6 +277,7 @@ pub fn run_likert(
     Ok(LikertReport {
         stats: LikertStats::of(&pairs),
         rules_broken,
+        dropped: plan.dropped.len(),
         rated,
     })
 }

@@ -87,8 +87,14 @@ fn fails_then_resumes(first_time: &str, after: usize, extra: &[&str], what: &str
     assert_eq!(after_resume[..before.len()], before[..], "answers kept");
     let verify = run(&["replay", "--verify", journal.to_str().expect("utf-8")]);
     assert!(verify.status.success(), "{}", stderr(&verify));
-    let likert = extra.contains(&"--likert");
-    let expected = 6 + if likert { 30 } else { 0 };
+    // With --likert, the last line counts the items rated (perturbations that look the same as
+    // w*'s are not shown).
+    let likert_items = String::from_utf8_lossy(&resumed.stdout)
+        .lines()
+        .find_map(|l| l.strip_prefix("likert: n="))
+        .and_then(|rest| rest.split(' ').next()?.parse::<usize>().ok());
+    assert_eq!(likert_items.is_some(), extra.contains(&"--likert"));
+    let expected = 6 + likert_items.unwrap_or(0);
     assert_eq!(after_resume.len(), expected, "every answer and rating once");
 }
 

@@ -143,8 +143,17 @@ fn likert_and_summary_screens() {
     for (w, ht) in [(80, 24), (120, 40)] {
         insta::assert_snapshot!(format!("likert_{w}x{ht}"), h.screen(w, ht));
     }
+    // 30 items less the perturbations that look the same as w*'s (the summary names them).
     let n = h.app.likert.len();
-    assert_eq!(n, 30);
+    assert_eq!(n + h.app.dropped.len(), 30);
+    // u takes back the last rating: the item is shown again, unrated.
+    h.key(KeyCode::Char('u'));
+    assert!(h.screen(80, 24).contains("no rating to undo"));
+    h.key(KeyCode::Char('4'));
+    assert_eq!(h.app.screen, Screen::Likert(1));
+    h.key(KeyCode::Char('u'));
+    assert_eq!(h.app.screen, Screen::Likert(0));
+    assert_eq!(h.app.ratings[0], None);
     // Rate the learned trajectories 7, the slight perturbations 5, the large ones 2..3.
     for i in 0..n {
         let rating = match h.app.likert[i].condition {
@@ -164,10 +173,21 @@ fn likert_and_summary_screens() {
     }
     assert_eq!(h.app.screen, Screen::Summary);
     let s = h.screen(80, 24);
-    assert!(s.contains("F(2, 27)"), "{s}");
+    assert!(s.contains(&format!("F(2, {})", n - 3)), "{s}");
     for (w, ht) in [(80, 24), (120, 40)] {
         insta::assert_snapshot!(format!("summary_{w}x{ht}"), h.screen(w, ht));
     }
+    // A perturbation left out (it looked the same as w*'s) is named in the summary.
+    h.app.dropped = vec![(
+        "open-road".to_string(),
+        drivepref::likert::Condition::Slight,
+    )];
+    let s = h.screen(120, 40);
+    assert!(
+        s.contains("1 perturbation(s) not shown: no visible difference from w*'s trajectory"),
+        "{s}"
+    );
+    assert!(h.screen(120, 40).contains("(open-road w1)"));
 }
 
 #[test]
@@ -303,7 +323,17 @@ fn stopping_advice_and_finishing_early() {
             "You can stop: the next answer would teach under 10 bits. Press f to finish."
         )
     );
+    // f asks first: n keeps asking, y goes to the ratings.
     h.key(KeyCode::Char('f'));
+    assert!(
+        h.screen(80, 24)
+            .contains("Stop asking after 1 of 20 questions?")
+    );
+    h.key(KeyCode::Char('n'));
+    assert_eq!(h.app.screen, Screen::Elicit);
+    assert_eq!(h.task.engine.answers(), 1);
+    h.key(KeyCode::Char('f'));
+    h.key(KeyCode::Char('y'));
     assert!(
         matches!(h.app.screen, Screen::Likert(0)),
         "{:?}",

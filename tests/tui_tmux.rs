@@ -154,3 +154,176 @@ fn keys_do_nothing_on_a_too_small_terminal() {
     );
     drop(guard);
 }
+
+/// The number N of "rating k of N" on screen.
+fn items_on(screen: &str) -> usize {
+    screen
+        .split("rating 1 of ")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no `rating 1 of N` on:\n{screen}"))
+}
+
+/// The journal's events of `kind`, as JSON.
+fn events_of(journal: &std::path::Path, kind: &str) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(journal)
+        .expect("journal")
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).expect("json"))
+        .filter(|v| v["type"] == kind)
+        .collect()
+}
+
+/// Killed during the ratings after 2 of them (one taken back with u and given again), the
+/// session resumes at rating 3 with the two kept; finished, the journal rates every item once,
+/// export and the summary agree, `replay --verify` passes, and an edited rating fails it.
+#[test]
+fn a_session_killed_during_the_ratings_resumes_at_the_next_item() {
+    if !has_tmux() {
+        return;
+    }
+    let dir = temp_dir("tmux-likert");
+    let journal = dir.join("s.jsonl");
+    let j = journal.display().to_string();
+    let session = format!("drivepref-likert-{}", std::process::id());
+    // exec: the pane's process is drivepref itself, to be killed below.
+    let cmd = format!(
+        "NO_COLOR=1 exec {} run --seed 5 --queries 6 --session {j}",
+        bin().display()
+    );
+    let guard = start_80x24(&session, &cmd);
+    wait_for(&session, "query 1 of 6");
+    let pid = tmux(&["display-message", "-p", "-t", &session, "#{pane_pid}"]);
+    tmux(&["send-keys", "-t", &session, "a"]);
+    wait_for(&session, "query 2 of 6");
+    tmux(&["send-keys", "-t", &session, "b"]);
+    wait_for(&session, "query 3 of 6");
+    // f asks first, then goes to the ratings after 2 of the 6 questions.
+    tmux(&["send-keys", "-t", &session, "f"]);
+    wait_for(&session, "Stop asking after 2 of 6 questions?");
+    tmux(&["send-keys", "-t", &session, "y"]);
+    let first = wait_for(&session, "rating 1 of ");
+    let n = items_on(&first);
+    tmux(&["send-keys", "-t", &session, "5"]);
+    wait_for(&session, &format!("rating 2 of {n}"));
+    tmux(&["send-keys", "-t", &session, "6"]);
+    wait_for(&session, &format!("rating 3 of {n}"));
+    tmux(&["send-keys", "-t", &session, "u"]);
+    wait_for(&session, &format!("rating 2 of {n}"));
+    tmux(&["send-keys", "-t", &session, "3"]);
+    wait_for(&session, &format!("rating 3 of {n}"));
+    // Every rating is in the journal before the next item is drawn: kill -9 loses nothing.
+    let start = Instant::now();
+    while events_of(&journal, "likert").len() < 3 {
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "ratings journalled"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let killed = Command::new("sh")
+        .args(["-c", &format!("kill -9 {}", pid.trim())])
+        .status()
+        .expect("sh runs");
+    assert!(killed.success(), "kill -9 {pid}");
+    drop(guard);
+
+    let session2 = format!("drivepref-likert2-{}", std::process::id());
+    let cmd = format!("NO_COLOR=1 {} resume {j}; sleep 30", bin().display());
+    let guard = start_80x24(&session2, &cmd);
+    let resumed = wait_for(&session2, &format!("rating 3 of {n}"));
+    assert!(resumed.contains("2 of"), "two ratings kept: {resumed}");
+    for k in 3..=n {
+        wait_for(&session2, &format!("rating {k} of {n}"));
+        tmux(&["send-keys", "-t", &session2, &format!("{}", 1 + k % 7)]);
+    }
+    let summary = wait_for(&session2, "One-way ANOVA");
+    tmux(&["send-keys", "-t", &session2, "q"]);
+    wait_for(&session2, "Quit drivepref?");
+    tmux(&["send-keys", "-t", &session2, "y"]);
+    drop(guard);
+
+    // No question after the ratings began; each item rated once (the undone rating aside).
+    assert_eq!(events_of(&journal, "answer").len(), 2);
+    let undos: Vec<u64> = events_of(&journal, "likert_undo")
+        .iter()
+        .filter_map(|e| e["item"].as_u64())
+        .collect();
+    assert_eq!(undos, [2]);
+    let items: Vec<u64> = events_of(&journal, "likert")
+        .iter()
+        .filter_map(|e| e["item"].as_u64())
+        .collect();
+    let mut expected: Vec<u64> = (1..=n as u64).collect();
+    expected.insert(2, 2);
+    assert_eq!(
+        items, expected,
+        "every item once, in order, item 2 twice (undone once)"
+    );
+    // The summary's counts per condition are export's.
+    let export = run(&["export", &j, "--format", "json"]);
+    assert!(export.status.success(), "{}", stderr(&export));
+    let export: serde_json::Value = serde_json::from_str(&stdout(&export)).expect("json");
+    let mut total = 0;
+    for c in export["likert"].as_array().expect("likert summary") {
+        let label = match c["condition"].as_str() {
+            Some("w*") => "w*  learned",
+            Some("w1") => "w1  slight perturbation",
+            _ => "w2  large perturbation",
+        };
+        let count = c["ratings"].as_u64().expect("count");
+        total += count as usize;
+        let line = summary
+            .lines()
+            .find(|l| l.contains(label))
+            .unwrap_or_else(|| panic!("{label} in the summary:\n{summary}"));
+        assert!(
+            line.contains(&format!("(n={count})")),
+            "{line} vs export {c}"
+        );
+        let mean = c["mean"].as_f64().expect("mean");
+        assert!(line.contains(&format!("{mean:.2}")), "{line} vs export {c}");
+    }
+    assert_eq!(total, n);
+    let verify = run(&["replay", "--verify", &j]);
+    assert!(
+        verify.status.success(),
+        "{}{}",
+        stdout(&verify),
+        stderr(&verify)
+    );
+    // Edited: a rating's weights, or its rating off the scale, fail the check with exit 1.
+    let text = std::fs::read_to_string(&journal).expect("journal");
+    let lines: Vec<&str> = text.lines().collect();
+    let at = lines
+        .iter()
+        .rposition(|l| l.contains(r#""type":"likert""#))
+        .expect("a likert line");
+    let edits: [fn(&mut serde_json::Value); 2] = [
+        |v| v["rating"] = 9.into(),
+        |v| {
+            let w = v["weights"][0].as_f64().unwrap_or(0.0);
+            v["weights"][0] = (w + 0.1).into();
+        },
+    ];
+    for edit in edits {
+        let mut edited: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+        let line = &lines[at];
+        let mut v: serde_json::Value = serde_json::from_str(line).expect("json");
+        edit(&mut v);
+        let new = v.to_string();
+        assert_ne!(&new, line);
+        edited[at] = new;
+        let bad = dir.join("edited.jsonl");
+        std::fs::write(&bad, edited.join("\n") + "\n").expect("write");
+        let out = run(&["replay", "--verify", bad.to_str().expect("utf-8")]);
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{}{}",
+            stdout(&out),
+            stderr(&out)
+        );
+        assert!(stdout(&out).contains("mismatch:"), "{}", stdout(&out));
+    }
+}

@@ -146,8 +146,11 @@ pub struct Resumed {
     pub writer: drivepref::session::JournalWriter,
     /// A query the journal shows as asked but not answered.
     pub pending: Option<drivepref::query::Query>,
-    /// Likert ratings the journal holds.
+    /// Likert ratings the journal holds (undone ones taken out).
     pub likert: Vec<drivepref::session::LikertRecord>,
+    /// The Likert phase has begun, in these scenarios (None: an older journal's, unrecorded).
+    pub likert_begun: bool,
+    pub likert_scenarios: Option<Vec<drivepref::world::scenario::NamedScenario>>,
 }
 
 /// Read a journal, rebuild its posterior, and reopen it for appending. `mode` is the mode the
@@ -185,6 +188,8 @@ pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, In
         writer,
         pending: opened.rebuilt.pending,
         likert: opened.rebuilt.likert,
+        likert_begun: opened.rebuilt.likert_begun,
+        likert_scenarios: opened.rebuilt.likert_scenarios,
     })
 }
 

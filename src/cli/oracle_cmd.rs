@@ -130,7 +130,8 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
     let (cfg, mut engine, mut log, pending, rated): (_, _, Box<dyn SessionLog>, _, _) =
         if let Some(path) = &args.resume {
             let r = open_for_resume(path, "oracle")?;
-            (r.config, r.engine, Box::new(r.writer), r.pending, r.likert)
+            let likert = (r.likert_begun, r.likert_scenarios, r.likert);
+            (r.config, r.engine, Box::new(r.writer), r.pending, likert)
         } else {
             let overrides = OracleOverrides {
                 method: args.method.clone(),
@@ -152,8 +153,9 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
                 }
                 None => Box::new(NullLog),
             };
-            (cfg, engine, log, None, Vec::new())
+            (cfg, engine, log, None, (false, None, Vec::new()))
         };
+    let (likert_begun, likert_scenarios, rated) = rated;
     let teacher = &cfg.oracle.teacher;
     if teacher.needs_trajectories()
         && engine.config().space != drivepref::query::QuerySpace::Trajectories
@@ -215,10 +217,10 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         let report = oracle::run_likert(
             &engine,
             &mut teaching,
-            &scenarios,
+            likert_scenarios.as_deref().unwrap_or(&scenarios),
             &relative,
             log.as_mut(),
-            &rated,
+            (likert_begun, &rated),
             |r, number, of| {
                 if write_error.is_none() {
                     write_error = print_rating(&mut out, json, r, number, of).err();

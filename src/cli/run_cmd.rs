@@ -131,7 +131,18 @@ pub fn resume(args: &ResumeArgs) -> Result<i32, CliError> {
     let r = open_for_resume(&args.path, "run")?;
     let plot = plot_style(&args.plot, r.config.tui.plot)?;
     let total = r.config.tui.queries;
-    let task = EngineTask::new(r.engine, Box::new(r.writer), total, scenarios, r.pending);
+    let mut task = EngineTask::new(r.engine, Box::new(r.writer), total, scenarios, r.pending);
+    if r.likert_begun {
+        // The ratings resume at the first unrated item, in the scenarios the journal recorded.
+        if args.scenarios.is_some() && r.likert_scenarios.is_some() {
+            return Err(CliError::Input(InputError::flag(
+                "--scenarios",
+                "this session's ratings have begun in the scenarios its journal records; \
+                 resume it without --scenarios",
+            )));
+        }
+        task = task.resuming_likert(r.likert_scenarios, r.likert);
+    }
     interact(task, &r.config, plot, &args.path)
 }
 

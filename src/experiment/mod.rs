@@ -286,7 +286,7 @@ fn run_one(
             reference.scenarios(),
             reference,
             &mut NullLog,
-            &[],
+            (false, &[]),
             |_, _, _| {},
         )?;
         Some(LikertRun {

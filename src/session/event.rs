@@ -53,6 +53,10 @@ pub struct QueryRecord {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LikertRecord {
+    /// The item's 1-based position in the phase's (blinded) order; absent in journals written
+    /// before undo of a rating existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub item: Option<usize>,
     /// Scenario name.
     pub scenario: String,
     /// `w*`, `w1` (slight perturbation) or `w2` (large perturbation).
@@ -90,8 +94,16 @@ pub enum Event {
     Undo { index: usize },
     /// A Likert rating.
     Likert(LikertRecord),
-    /// The session moved to another phase (`elicitation`, `likert`, `summary`).
-    Phase { phase: String },
+    /// The last Likert rating (of item `item`, 1-based) was taken back; that item is rated again.
+    LikertUndo { item: usize },
+    /// The session moved to another phase (`elicitation`, `likert`, `summary`). The `likert`
+    /// phase records the scenarios its items are planned in, so a resume or a verify rebuilds
+    /// the same items whatever `--scenarios` says.
+    Phase {
+        phase: String,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        scenarios: Option<Vec<crate::world::scenario::NamedScenario>>,
+    },
     /// The session ended normally.
     End { answers: usize },
 }

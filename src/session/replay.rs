@@ -6,6 +6,7 @@ use crate::elicit::Elicitation;
 use crate::input_error::InputError;
 use crate::query::Query;
 use crate::reward::{Answer, Comparison, Weights};
+use crate::world::scenario::NamedScenario;
 
 /// What the events of a journal amount to.
 #[derive(Clone, Debug, PartialEq)]
@@ -14,8 +15,12 @@ pub struct Rebuilt {
     pub history: Vec<(Query, Answer)>,
     /// A query shown but not answered at the end, if any.
     pub pending: Option<Query>,
-    /// Likert ratings given.
+    /// Likert ratings given, undone ones taken out: the first items', in order.
     pub likert: Vec<super::LikertRecord>,
+    /// The Likert phase has begun (its `phase` event is written).
+    pub likert_begun: bool,
+    /// The scenarios the Likert phase recorded (None: not begun, or an older journal).
+    pub likert_scenarios: Option<Vec<NamedScenario>>,
     /// True if an `end` event closes the journal.
     pub ended: bool,
 }
@@ -58,6 +63,8 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
         history: Vec::new(),
         pending: None,
         likert: Vec::new(),
+        likert_begun: false,
+        likert_scenarios: None,
         ended: false,
     };
     for (line, ev) in &journal.events {
@@ -96,8 +103,40 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                 r.history.pop();
                 r.pending = None;
             }
-            Event::Likert(l) => r.likert.push(l.clone()),
-            Event::Phase { .. } => {}
+            Event::Likert(l) => {
+                let number = r.likert.len() + 1;
+                if !r.likert_begun {
+                    return Err(err("a Likert rating before the Likert phase".into()));
+                }
+                if !crate::likert::RATING_SCALE.contains(&l.rating) {
+                    return Err(err(format!(
+                        "Likert rating {number} is {}, outside the scale 1-7",
+                        l.rating
+                    )));
+                }
+                if l.item.is_some_and(|i| i != number) {
+                    return Err(err(format!(
+                        "Likert rating {number} names item {}",
+                        l.item.unwrap_or(0)
+                    )));
+                }
+                r.likert.push(l.clone());
+            }
+            Event::LikertUndo { item } => {
+                if *item != r.likert.len() || r.likert.is_empty() {
+                    return Err(err(format!(
+                        "undo of Likert rating {item} with {} given",
+                        r.likert.len()
+                    )));
+                }
+                r.likert.pop();
+            }
+            Event::Phase { phase, scenarios } => {
+                if phase == "likert" && !r.likert_begun {
+                    r.likert_begun = true;
+                    r.likert_scenarios = scenarios.clone();
+                }
+            }
             Event::End { .. } => r.ended = true,
         }
     }
@@ -114,10 +153,18 @@ fn close_all(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| close(*x, *y))
 }
 
-/// Recompute every query and posterior from the header's seed and the recorded answers.
-/// Returns the mismatches (empty: verified) and the number of events checked.
+/// Check a journal: its structure (every answer follows the query it answers, indexes are
+/// consecutive, an undo names the last answer or rating, ratings are on the 1–7 scale and come
+/// after the Likert phase begins, nothing is asked after it), then every recorded value that is a
+/// function of the header and the answers: each query, posterior mean and m, and each Likert
+/// item's scenario, condition and weights, replanned from the scenarios the phase recorded.
+/// Returns the mismatches (empty: verified; a structural fault is the only one reported) and the
+/// number of events checked.
 pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), InputError> {
     let cfg = header_config(source, &journal.header)?;
+    if let Err(e) = rebuild(source, journal) {
+        return Ok((vec![e.to_string()], journal.events.len()));
+    }
     let w_true: Weights = cfg.oracle.w_true;
     let mut engine = Elicitation::with_reference_and_history(
         cfg.engine.clone(),
@@ -125,8 +172,21 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
         &[],
     );
     let mut mismatches = Vec::new();
+    // The Likert phase: its items (None before it begins, or in a journal that predates
+    // recorded scenarios) and how many of them are rated.
+    let mut likert: Option<Option<crate::likert::LikertPlan>> = None;
+    let mut rated = 0usize;
     for (line, ev) in &journal.events {
         let at = |m: String| format!("{source}:{line}: {m}");
+        if likert.is_some()
+            && matches!(
+                ev,
+                Event::Query(_) | Event::Answer { .. } | Event::Undo { .. }
+            )
+        {
+            mismatches.push(at("a query or answer after the Likert phase began".into()));
+            break;
+        }
         match ev {
             Event::Query(rec) => {
                 let q = engine.next_query();
@@ -139,6 +199,11 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
                     || !close(q.objective, rec.query.objective)
                 {
                     mismatches.push(at(format!("query {}: ψ or objective differs", rec.index)));
+                } else if q.generator != rec.query.generator {
+                    mismatches.push(at(format!(
+                        "query {}: generator `{}`, recomputed `{}`",
+                        rec.index, rec.query.generator, q.generator
+                    )));
                 }
             }
             Event::Answer {
@@ -146,8 +211,13 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
                 answer,
                 posterior_mean,
                 m,
+                probability,
                 ..
             } => {
+                let expected = engine
+                    .pending()
+                    .cloned()
+                    .map(|q| engine.expect(&q).probability(*answer));
                 engine.answer(*answer);
                 let mean = engine.samples().mean();
                 if !close_all(&mean, posterior_mean) {
@@ -158,13 +228,48 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
                 {
                     mismatches.push(at(format!("answer {index}: m differs")));
                 }
+                if let (Some(p), Some(e)) = (probability, expected)
+                    && !close(*p, e)
+                {
+                    mismatches.push(at(format!("answer {index}: the probability differs")));
+                }
             }
             Event::Undo { index } => {
                 if engine.undo().is_none() {
                     mismatches.push(at(format!("undo {index}: nothing to undo")));
                 }
             }
-            Event::Likert(_) | Event::Phase { .. } | Event::End { .. } => {}
+            Event::Phase { phase, scenarios } if phase == "likert" && likert.is_none() => {
+                likert = Some(scenarios.as_ref().map(|sc| {
+                    let c = engine.config();
+                    crate::likert::build_items(
+                        &c.world,
+                        &c.bounds,
+                        sc,
+                        &engine.samples().mean(),
+                        c.seed,
+                        &c.synthesis.planner,
+                    )
+                }));
+            }
+            Event::Likert(rec) => {
+                if let Some(Some(plan)) = &likert {
+                    let checked = match plan.items.get(rated) {
+                        Some(item) => item.check_record(rated, rec),
+                        None => Err(format!(
+                            "Likert rating {} for {} items",
+                            rated + 1,
+                            plan.items.len()
+                        )),
+                    };
+                    if let Err(e) = checked {
+                        mismatches.push(at(e));
+                    }
+                }
+                rated += 1;
+            }
+            Event::LikertUndo { .. } => rated = rated.saturating_sub(1),
+            Event::Phase { .. } | Event::End { .. } => {}
         }
     }
     Ok((mismatches, journal.events.len()))

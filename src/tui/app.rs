@@ -24,6 +24,8 @@ pub enum Overlay {
     None,
     Help,
     ConfirmQuit,
+    /// `f` was pressed: stop asking and go to the ratings?
+    ConfirmFinish,
 }
 
 /// Playback of the 5 steps: the step shown (0..=5) and whether it advances by itself.
@@ -58,6 +60,8 @@ pub struct App {
     pub step_seconds: f64,
     pub likert: Vec<LikertItem>,
     pub ratings: Vec<Option<u8>>,
+    /// Perturbations left out of the ratings: their trajectory looked the same as w*'s.
+    pub dropped: Vec<(String, Condition)>,
     pub summary: Option<LikertSummary>,
     /// A one-line message (errors, "nothing to undo").
     pub status: String,
@@ -104,6 +108,7 @@ impl App {
             step_seconds: crate::world::car::Dynamics::default().dt,
             likert: Vec::new(),
             ratings: Vec::new(),
+            dropped: Vec::new(),
             summary: None,
             status: String::new(),
             stop_below_bits: crate::config::TuiSection::default().stop_below_bits,
@@ -179,20 +184,27 @@ impl App {
                 };
                 self.screen = Screen::Elicit;
             }
-            Reply::Likert(items) => {
+            Reply::Likert(start) => {
                 self.thinking = false;
-                self.ratings = vec![None; items.len()];
-                self.likert = items;
-                if self.likert.is_empty() {
-                    self.summary = Some(self.summarize());
-                    self.screen = Screen::Summary;
-                } else {
-                    self.screen = Screen::Likert(0);
-                }
+                let start = *start;
+                self.ratings = (0..start.items.len())
+                    .map(|i| start.given.get(i).copied())
+                    .collect();
+                self.likert = start.items;
+                self.dropped = start.dropped;
                 self.playback = Playback {
                     step: STEPS,
                     playing: false,
                 };
+                match self.ratings.iter().position(Option::is_none) {
+                    Some(i) => self.screen = Screen::Likert(i),
+                    None => {
+                        // Every item is rated (a session stopped just before its summary).
+                        self.summary = Some(self.summarize());
+                        self.screen = Screen::Summary;
+                        return vec![Request::Finish];
+                    }
+                }
             }
             Reply::Recorded => {}
             Reply::NothingToUndo => {
@@ -237,6 +249,19 @@ impl App {
                     _ => {}
                 }
                 return Vec::new();
+            }
+            Overlay::ConfirmFinish => {
+                return match key.code {
+                    KeyCode::Char('y') | KeyCode::Enter => {
+                        self.overlay = Overlay::None;
+                        self.ask(Request::StopAsking)
+                    }
+                    KeyCode::Char('n') | KeyCode::Esc | KeyCode::Char('q') => {
+                        self.overlay = Overlay::None;
+                        Vec::new()
+                    }
+                    _ => Vec::new(),
+                };
             }
             Overlay::None => {}
         }
@@ -289,7 +314,12 @@ impl App {
             KeyCode::Char('=') => Answer::Equal,
             KeyCode::Char('s') => Answer::Skip,
             KeyCode::Char('f') => {
-                return self.once_answered(Request::StopAsking, "answer at least one query first");
+                if self.query.as_ref().is_some_and(|q| q.index > 1) {
+                    self.overlay = Overlay::ConfirmFinish;
+                } else {
+                    self.status = "answer at least one query first".into();
+                }
+                return Vec::new();
             }
             KeyCode::Char('u') => return self.once_answered(Request::Undo, "nothing to undo"),
             _ => return Vec::new(),
@@ -321,6 +351,9 @@ impl App {
         let KeyCode::Char(c) = code else {
             return Vec::new();
         };
+        if c == 'u' {
+            return self.undo_rating(i);
+        }
         let Some(rating) = c.to_digit(10).filter(|d| (1..=7).contains(d)) else {
             return Vec::new();
         };
@@ -328,23 +361,40 @@ impl App {
         if let Some(slot) = self.ratings.get_mut(i) {
             *slot = Some(rating);
         }
+        self.status.clear();
         let mut out = vec![Request::Rate {
             index: i,
             rating,
             response_ms: 0.0,
         }];
         if i + 1 < self.likert.len() {
-            self.screen = Screen::Likert(i + 1);
-            self.playback = Playback {
-                step: STEPS,
-                playing: false,
-            };
+            self.show_item(i + 1);
         } else {
             self.summary = Some(self.summarize());
             self.screen = Screen::Summary;
             out.push(Request::Finish);
         }
         out
+    }
+
+    /// `u` on item `i`: take back the rating of item `i − 1` and show it again.
+    fn undo_rating(&mut self, i: usize) -> Vec<Request> {
+        if i == 0 || self.ratings.get(i - 1).copied().flatten().is_none() {
+            self.status = "no rating to undo".into();
+            return Vec::new();
+        }
+        self.ratings[i - 1] = None;
+        self.status.clear();
+        self.show_item(i - 1);
+        vec![Request::UndoRating { index: i - 1 }]
+    }
+
+    fn show_item(&mut self, i: usize) {
+        self.screen = Screen::Likert(i);
+        self.playback = Playback {
+            step: STEPS,
+            playing: false,
+        };
     }
 
     /// Mean rating per condition and the ANOVA of rating on condition.
@@ -374,6 +424,9 @@ impl App {
         match self.overlay {
             Overlay::Help => return vec![("?/esc", "close help")],
             Overlay::ConfirmQuit => return vec![("y", "quit"), ("n", "stay")],
+            Overlay::ConfirmFinish => {
+                return vec![("y", "go to the ratings"), ("n", "keep asking")];
+            }
             Overlay::None => {}
         }
         match self.screen {
@@ -397,6 +450,7 @@ impl App {
             ],
             Screen::Likert(_) => vec![
                 ("1-7", "rate"),
+                ("u", "undo"),
                 ("space", "play"),
                 ("<-/->", "step"),
                 ("?", "help"),

@@ -64,6 +64,7 @@ pub fn draw(app: &App, frame: &mut Frame) {
     match app.overlay {
         Overlay::Help => draw_help(frame, area),
         Overlay::ConfirmQuit => draw_confirm(app, frame, area),
+        Overlay::ConfirmFinish => draw_confirm_finish(app, frame, area),
         Overlay::None => {}
     }
 }
@@ -234,6 +235,10 @@ fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
             "query ready ({:.0} ms), worth {:.2} bits",
             q.synth_ms, q.information_bits
         )));
+        lines.push(Line::raw(format!(
+            "A skip (s) counts as one of the {} questions.",
+            app.total
+        )));
         if app.suggests_stopping() {
             lines.push(Line::styled(
                 format!(
@@ -266,7 +271,14 @@ fn draw_likert(app: &App, frame: &mut Frame, area: Rect, i: usize) {
     let [plot_area, side] =
         Layout::horizontal([Constraint::Fill(1), Constraint::Fill(1)]).areas(area);
     let road = Road::default();
-    let range = y_range(&[&item.human, &item.other]);
+    // One vertical scale for every item of a scenario, so its items compare at a glance.
+    let same: Vec<&crate::world::Trajectory> = app
+        .likert
+        .iter()
+        .filter(|it| it.scenario.name == item.scenario.name)
+        .flat_map(|it| [&it.human, &it.other])
+        .collect();
+    let range = y_range(&same);
     draw_plot_pane(
         app,
         frame,
@@ -306,6 +318,10 @@ fn draw_likert(app: &App, frame: &mut Frame, area: Rect, i: usize) {
         app.likert.len()
     )));
     lines.push(Line::raw("each trajectory is hidden until the end."));
+    lines.push(Line::raw("u takes back the last rating."));
+    if !app.status.is_empty() {
+        lines.push(Line::raw(app.status.clone()));
+    }
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
 
@@ -350,6 +366,19 @@ fn draw_summary(app: &App, frame: &mut Frame, area: Rect) {
         None => "One-way ANOVA: not enough ratings.".to_string(),
     }));
     lines.push(Line::raw(""));
+    if !app.dropped.is_empty() {
+        let which: Vec<String> = app
+            .dropped
+            .iter()
+            .map(|(sc, c)| format!("{sc} {}", c.name()))
+            .collect();
+        lines.push(Line::raw(format!(
+            "{} perturbation(s) not shown: no visible difference from w*'s trajectory ({}).",
+            app.dropped.len(),
+            which.join(", ")
+        )));
+        lines.push(Line::raw(""));
+    }
     if let Some(p) = &app.session_path {
         lines.push(Line::raw(format!("Everything is saved in {p}.")));
         lines.push(Line::raw(format!(
@@ -375,9 +404,9 @@ pub const HELP: [(&str, &str); 13] = [
     ("a", "A is better (elicitation)"),
     ("b", "B is better (elicitation)"),
     ("=", "A and B are about equal"),
-    ("s", "skip this query (it teaches nothing)"),
-    ("u", "undo the last answer (it is asked again)"),
-    ("f", "finish asking now (go to the ratings)"),
+    ("s", "skip (teaches nothing; counts as a question)"),
+    ("u", "undo the last answer or rating"),
+    ("f", "finish asking now (asks first)"),
     ("1-7", "rate a trajectory (Likert phase)"),
     ("space", "play / pause the 5 steps"),
     ("<- ->", "step back / forward in time"),
@@ -407,6 +436,26 @@ fn draw_help(frame: &mut Frame, area: Rect) {
         lines.push(Line::raw(format!("  {k:<8} {what}")));
     }
     frame.render_widget(Paragraph::new(lines).block(block("help")), r);
+}
+
+fn draw_confirm_finish(app: &App, frame: &mut Frame, area: Rect) {
+    let r = centered(area, 56, 7);
+    frame.render_widget(Clear, r);
+    let answered = app.query.as_ref().map_or(0, |q| q.index - 1);
+    let lines = vec![
+        Line::raw(format!(
+            "Stop asking after {answered} of {} questions?",
+            app.total
+        )),
+        Line::raw("The ratings of the learned reward come next."),
+        Line::raw("y goes to the ratings, n keeps asking."),
+    ];
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(block("finish")),
+        r,
+    );
 }
 
 fn draw_confirm(app: &App, frame: &mut Frame, area: Rect) {

@@ -2,7 +2,7 @@
 //! run on its own thread by [`Worker`] so the screen never freezes, or called inline by tests.
 
 use crate::elicit::Elicitation;
-use crate::likert::{LikertItem, build_items};
+use crate::likert::{Condition, LikertItem, build_items};
 use crate::query::Query;
 use crate::reward::{Answer, Weights};
 use crate::session::{Event, LikertRecord, SessionLog};
@@ -52,6 +52,10 @@ pub enum Request {
         rating: u8,
         response_ms: f64,
     },
+    /// Take back the rating of item `index` (the last one rated).
+    UndoRating {
+        index: usize,
+    },
     /// The summary is on screen: record the end of the session.
     Finish,
 }
@@ -60,13 +64,24 @@ pub enum Request {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Reply {
     Query(Box<QueryView>),
-    /// All answers given: the Likert items, in blinded order.
-    Likert(Vec<LikertItem>),
+    /// All answers given: the Likert phase begins (or resumes).
+    Likert(Box<LikertStart>),
     Recorded,
     /// Nothing to undo.
     NothingToUndo,
     /// Writing the journal failed: nothing more can be kept.
     Failed(String),
+}
+
+/// The Likert phase as the screen gets it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LikertStart {
+    /// The items, in blinded order.
+    pub items: Vec<LikertItem>,
+    /// The ratings already given (a resumed session): the first items', in order.
+    pub given: Vec<u8>,
+    /// Perturbations not shown: no visible difference from w*'s trajectory.
+    pub dropped: Vec<(String, Condition)>,
 }
 
 /// The engine, the journal and the session's plan.
@@ -78,6 +93,10 @@ pub struct EngineTask {
     likert: Vec<LikertItem>,
     /// The query the journal holds unanswered (a resumed session): not recorded twice.
     already_shown: Option<Query>,
+    /// The journal records the start of the Likert phase (a resumed session), and these
+    /// ratings of it.
+    likert_begun: bool,
+    given: Vec<LikertRecord>,
 }
 
 impl EngineTask {
@@ -95,7 +114,25 @@ impl EngineTask {
             scenarios,
             likert: Vec::new(),
             already_shown,
+            likert_begun: false,
+            given: Vec::new(),
         }
+    }
+
+    /// A session whose journal has begun the Likert phase in `scenarios` and holds the ratings
+    /// `given`: no more queries, and the phase resumes at the first unrated item.
+    pub fn resuming_likert(
+        mut self,
+        scenarios: Option<Vec<NamedScenario>>,
+        given: Vec<LikertRecord>,
+    ) -> Self {
+        self.total = self.engine.answers();
+        if let Some(s) = scenarios {
+            self.scenarios = s;
+        }
+        self.likert_begun = true;
+        self.given = given;
+        self
     }
 
     fn record(&mut self, e: &Event) -> Result<(), Reply> {
@@ -105,12 +142,16 @@ impl EngineTask {
     /// The next query, or the Likert items once every answer is in.
     fn next(&mut self, previous: Option<(Answer, f64)>) -> Result<Reply, Reply> {
         if self.engine.answers() >= self.total {
-            self.record(&Event::Phase {
-                phase: "likert".into(),
-            })?;
+            if !self.likert_begun {
+                self.record(&Event::Phase {
+                    phase: "likert".into(),
+                    scenarios: Some(self.scenarios.clone()),
+                })?;
+                self.likert_begun = true;
+            }
             let cfg = self.engine.config();
             let learned = self.engine.samples().mean();
-            self.likert = build_items(
+            let plan = build_items(
                 &cfg.world,
                 &cfg.bounds,
                 &self.scenarios,
@@ -118,7 +159,14 @@ impl EngineTask {
                 cfg.seed,
                 &cfg.synthesis.planner,
             );
-            return Ok(Reply::Likert(self.likert.clone()));
+            plan.check_given(&self.given)
+                .map_err(|e| Reply::Failed(format!("cannot resume the ratings: {e}")))?;
+            self.likert = plan.items.clone();
+            return Ok(Reply::Likert(Box::new(LikertStart {
+                items: plan.items,
+                given: self.given.iter().map(|r| r.rating).collect(),
+                dropped: plan.dropped,
+            })));
         }
         let index = self.engine.answers() + 1;
         let (mean, sd) = self.engine.samples().mean_and_sd();
@@ -187,20 +235,18 @@ impl EngineTask {
                 response_ms,
             } => match self.likert.get(index) {
                 Some(item) => {
-                    let rec = LikertRecord {
-                        scenario: item.scenario.name.clone(),
-                        condition: item.condition.name().into(),
-                        weights: item.weights,
-                        rating,
-                        response_ms,
-                    };
+                    let rec = item.record(index, rating, response_ms);
                     self.record(&Event::Likert(rec)).map(|_| Reply::Recorded)
                 }
                 None => Ok(Reply::Recorded),
             },
+            Request::UndoRating { index } => self
+                .record(&Event::LikertUndo { item: index + 1 })
+                .map(|_| Reply::Recorded),
             Request::Finish => self
                 .record(&Event::Phase {
                     phase: "summary".into(),
+                    scenarios: None,
                 })
                 .and_then(|_| {
                     self.record(&Event::End {

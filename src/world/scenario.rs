@@ -30,8 +30,10 @@ impl Scenario {
     }
 }
 
-/// A scenario with a name and a one-line description (the files in `scenarios/`).
-#[derive(Clone, Debug, PartialEq)]
+/// A scenario with a name and a one-line description (the files in `scenarios/`; a journal
+/// records the ones its Likert phase used).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct NamedScenario {
     pub name: String,
     pub description: String,
