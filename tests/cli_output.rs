@@ -78,3 +78,40 @@ fn a_full_disk_is_one_error_line() {
         assert!(err.contains("cannot write output"), "{args:?}: {err}");
     }
 }
+
+/// Every option that takes a value says its default in `--help`, in every subcommand.
+#[test]
+fn every_option_shows_its_default() {
+    for sub in [
+        "run",
+        "resume",
+        "oracle",
+        "experiment",
+        "replay",
+        "export",
+        "plan-check",
+    ] {
+        let out = run(&[sub, "--help"]);
+        assert!(out.status.success(), "{sub}: {}", stderr(&out));
+        let help = stdout(&out);
+        let options: Vec<&str> = help
+            .lines()
+            .skip_while(|l| !l.starts_with("Options:"))
+            .filter(|l| {
+                let t = l.trim_start();
+                (t.starts_with("--") || t.starts_with('-')) && t.contains(" <")
+            })
+            .collect();
+        // replay's options are all flags (off unless given).
+        assert!(
+            sub == "replay" || !options.is_empty(),
+            "{sub} has options:\n{help}"
+        );
+        for line in options {
+            assert!(
+                line.contains("default"),
+                "`drivepref {sub} --help` gives no default:\n{line}"
+            );
+        }
+    }
+}

@@ -20,11 +20,13 @@ pub struct EngineArgs {
     #[arg(long, value_name = "N")]
     pub queries: Option<usize>,
     /// Learner settings by name, over the config file: `default` (drivepref's measured best)
-    /// or `paper` (the paper's exact method: eq. 14, volume removal, strict answers).
+    /// or `paper` (the paper's exact method: eq. 14, volume removal, strict answers) (default:
+    /// none, the config file's settings, which ship as `default`'s).
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
     /// Acquisition function, over the preset and the config file: `information` (mutual
-    /// information, bits) or `volume` (the paper's volume removal, eq. 9).
+    /// information, bits) or `volume` (the paper's volume removal, eq. 9) (default: the
+    /// preset's or config's synthesis.acquisition, information).
     #[arg(long, value_name = "NAME")]
     pub acquisition: Option<String>,
 }

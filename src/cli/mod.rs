@@ -22,18 +22,34 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Teach drivepref how you want the car to drive (the interactive TUI; the default).
+    #[command(
+        mut_arg("seed", |a| a.help("Seed of every random draw (default: a random one, written to the journal)")),
+        mut_arg("queries", |a| a.help("Number of questions before the ratings (default: 20, config tui.queries)")),
+    )]
     Run(run_cmd::RunArgs),
     /// Continue an interrupted `run` session in the TUI.
     Resume(run_cmd::ResumeArgs),
     /// Run a simulated user headless (the paper's simulation experiment, one run).
+    #[command(
+        mut_arg("seed", |a| a.help("Seed of every random draw (default: 1, config oracle.seed)")),
+        mut_arg("queries", |a| a.help("Number of queries (default: 200, config oracle.queries)")),
+    )]
     Oracle(oracle_cmd::OracleArgs),
     /// The paper's simulation experiment: methods × runs × queries, with t-tests and plots.
+    #[command(
+        mut_arg("seed", |a| a.help("Seed of run 1 (default: 1, config oracle.seed)")),
+        mut_arg("queries", |a| a.help("Queries per run (default: 200, config oracle.queries)")),
+    )]
     Experiment(experiment_cmd::ExperimentArgs),
     /// Step through a recorded session, or verify it (`--verify`).
     Replay(replay_cmd::ReplayArgs),
     /// Print what a session learned (weights, answers, Likert results).
     Export(export_cmd::ExportArgs),
     /// Check the planner: how often it reaches the best of 64 random starts.
+    #[command(
+        mut_arg("seed", |a| a.help("Seed of the random weights and starts (default: 1, config oracle.seed)")),
+        mut_arg("queries", |a| a.hide(true)),
+    )]
     PlanCheck(plan_check_cmd::PlanCheckArgs),
 }
 

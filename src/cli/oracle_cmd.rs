@@ -17,7 +17,8 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct OracleArgs {
-    /// Query generator: active, non-active or non-synthesis.
+    /// Query generator: active, non-active or non-synthesis (default: active, config
+    /// oracle.method).
     #[arg(long, value_name = "METHOD")]
     method: Option<String>,
     /// Simulated user: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE] (cautious, sporty,
@@ -31,17 +32,17 @@ pub struct OracleArgs {
     #[arg(long, value_name = "SECS")]
     teacher_timeout: Option<f64>,
     /// True weights a,b,c,d,e (road boundary, lanes, speed, heading, collision), normalised; or
-    /// a file written by `drivepref export`.
+    /// a file written by `drivepref export` (default: config oracle.w_true, else the world's).
     #[arg(long, value_name = "W", allow_hyphen_values = true)]
     w_true: Option<String>,
     /// One JSON object per line instead of text.
     #[arg(long)]
     json: bool,
-    /// Write the session journal here (a new file).
+    /// Write the session journal here (a new file) (default: none, nothing is written).
     #[arg(long, value_name = "PATH", conflicts_with = "resume")]
     session: Option<PathBuf>,
     /// Continue the interrupted session in this journal (its header gives every setting, so
-    /// flags that would change the run are refused with it).
+    /// flags that would change the run are refused with it) (default: none, a new run).
     #[arg(
         long,
         value_name = "PATH",

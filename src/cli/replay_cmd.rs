@@ -35,13 +35,22 @@ pub fn run(args: &ReplayArgs) -> Result<i32, CliError> {
     }
     let rebuilt = replay::rebuild(&shown, &journal)?;
     if args.text || !super::run_cmd::stdout_is_terminal() {
-        print_text(&journal, &rebuilt)?;
+        let n = replay::header_config(&shown, &journal.header)?
+            .engine
+            .world
+            .feature_count();
+        print_text(&journal, &rebuilt, n)?;
         return Ok(0);
     }
     super::run_cmd::replay_viewer(&shown, &journal, &rebuilt)
 }
 
-fn print_text(journal: &drivepref::session::Journal, r: &replay::Rebuilt) -> Result<(), CliError> {
+/// The session as lines of text; `n` is the number of features of its world.
+fn print_text(
+    journal: &drivepref::session::Journal,
+    r: &replay::Rebuilt,
+    n: usize,
+) -> Result<(), CliError> {
     let h = &journal.header;
     super::out!(
         "{} session, {} answers, seed {}, method {}, started {}",
@@ -51,13 +60,17 @@ fn print_text(journal: &drivepref::session::Journal, r: &replay::Rebuilt) -> Res
         h.config.oracle.method,
         h.created
     )?;
-    for (k, (q, a)) in r.history.iter().enumerate() {
-        let psi: Vec<String> = q.psi.iter().map(|x| format!("{x:+.3}")).collect();
+    let vector = |v: &[f64]| -> String {
+        let parts: Vec<String> = v.iter().take(n).map(|x| format!("{x:+.3}")).collect();
+        parts.join(", ")
+    };
+    for (k, ((q, a), mean)) in r.history.iter().zip(&r.means).enumerate() {
         super::out!(
-            "query {:>3}  answer={}  psi=[{}]",
+            "query {:>3}  answer={}  psi=[{}]  mean_after=[{}]",
             k + 1,
             a.letter(),
-            psi.join(", ")
+            vector(&q.psi),
+            vector(mean)
         )?;
     }
     for l in &r.likert {

@@ -17,13 +17,13 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug, Default)]
 pub struct RunArgs {
-    /// Lane-plot renderer: ascii or braille.
+    /// Lane-plot renderer: ascii or braille (default: ascii, config tui.plot).
     #[arg(long, value_name = "STYLE")]
     plot: Option<String>,
     /// Write the session journal here (default: sessions/<UTC date-time>.jsonl).
     #[arg(long, value_name = "PATH")]
     session: Option<PathBuf>,
-    /// Start from the answers of a reference session (a journal).
+    /// Start from the answers of a reference session (a journal) (default: none, the prior).
     #[arg(long, value_name = "PATH")]
     prior: Option<PathBuf>,
     /// Use the scenarios in this directory for the Likert phase (default: the built-in 10).
@@ -37,10 +37,11 @@ pub struct RunArgs {
 pub struct ResumeArgs {
     /// The journal of the interrupted session.
     path: PathBuf,
-    /// Lane-plot renderer: ascii or braille.
+    /// Lane-plot renderer: ascii or braille (default: the journal's tui.plot).
     #[arg(long, value_name = "STYLE")]
     plot: Option<String>,
-    /// Use the scenarios in this directory for the Likert phase.
+    /// Use the scenarios in this directory for the Likert phase (default: the ones the
+    /// journal records once the ratings have begun, else the built-in 10).
     #[arg(long, value_name = "DIR")]
     scenarios: Option<PathBuf>,
 }
@@ -155,6 +156,8 @@ pub fn replay_viewer(
     let cfg = replay::header_config(source, &journal.header)?;
     let view = drivepref::tui::replay::ReplayView::from_journal(
         &cfg.engine.world,
+        &cfg.engine.bounds,
+        &cfg.engine.synthesis.planner,
         journal,
         source.to_string(),
     );

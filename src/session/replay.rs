@@ -13,6 +13,8 @@ use crate::world::scenario::NamedScenario;
 pub struct Rebuilt {
     /// The answered queries, undos applied.
     pub history: Vec<(Query, Answer)>,
+    /// The posterior mean recorded after each answer of `history`.
+    pub means: Vec<Weights>,
     /// A query shown but not answered at the end, if any.
     pub pending: Option<Query>,
     /// Likert ratings given, undone ones taken out: the first items', in order.
@@ -61,6 +63,7 @@ pub fn reference_of(header: &Header) -> Vec<Comparison> {
 pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
     let mut r = Rebuilt {
         history: Vec::new(),
+        means: Vec::new(),
         pending: None,
         likert: Vec::new(),
         likert_begun: false,
@@ -80,7 +83,12 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                 }
                 r.pending = Some(q.query.clone());
             }
-            Event::Answer { index, answer, .. } => {
+            Event::Answer {
+                index,
+                answer,
+                posterior_mean,
+                ..
+            } => {
                 let q = r
                     .pending
                     .take()
@@ -92,6 +100,7 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                     )));
                 }
                 r.history.push((q, *answer));
+                r.means.push(*posterior_mean);
             }
             Event::Undo { index } => {
                 if *index != r.history.len() || r.history.is_empty() {
@@ -101,6 +110,7 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                     )));
                 }
                 r.history.pop();
+                r.means.pop();
                 r.pending = None;
             }
             Event::Likert(l) => {

@@ -1,17 +1,26 @@
 //! The replay viewer: step through a recorded session's queries as they were shown, with the
-//! answer and the posterior after it.
+//! answer and the posterior after it, then its Likert ratings, in the live screens' layout and
+//! scale.
 
-use super::lane_plot::{LanePlot, y_range};
-use super::view::{block, screen_areas, weight_bar};
+use super::lane_plot::y_range;
+use super::view::{PlotPane, block, elicit_layout, likert_layout, screen_areas, weight_bar};
+use crate::likert::{Condition, LikertItem};
 use crate::reward::{Answer, Weights};
 use crate::session::{Event, Journal};
-use crate::world::{Road, Trajectory, World, WorldModel};
+use crate::world::scenario::NamedScenario;
+use crate::world::{Bounds, Trajectory, World, WorldModel};
 use ratatui::Frame;
 use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
-use ratatui::layout::{Constraint, Layout};
 use ratatui::text::Line;
-use ratatui::widgets::Paragraph;
+use ratatui::widgets::{Paragraph, Wrap};
 use std::io;
+
+/// One Likert rating as recorded, its trajectory replanned for its weights.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplayRating {
+    pub item: LikertItem,
+    pub rating: u8,
+}
 
 /// One answered query as recorded.
 #[derive(Clone, Debug, PartialEq)]
@@ -32,15 +41,28 @@ pub struct ReplayView {
     /// The world the session was in.
     pub world: WorldModel,
     pub steps: Vec<ReplayStep>,
+    /// The ratings kept (undone ones taken out), in the order given.
+    pub ratings: Vec<ReplayRating>,
+    /// Index into the queries, then the ratings.
     pub current: usize,
     pub title: String,
 }
 
 impl ReplayView {
-    /// The answered queries of a journal (undone ones skipped, as in the posterior).
-    pub fn from_journal(world: &World, journal: &Journal, title: String) -> Self {
+    /// The answered queries of a journal (undone ones skipped, as in the posterior), and its
+    /// Likert ratings, each trajectory planned again for the weights recorded, in the scenarios
+    /// the phase recorded (older journals: the built-in ones).
+    pub fn from_journal(
+        world: &World,
+        bounds: &Bounds,
+        planner: &crate::optim::Settings,
+        journal: &Journal,
+        title: String,
+    ) -> Self {
         let mut steps: Vec<ReplayStep> = Vec::new();
         let mut shown = None;
+        let mut scenarios: Option<Vec<NamedScenario>> = None;
+        let mut ratings: Vec<ReplayRating> = Vec::new();
         for (_, ev) in &journal.events {
             match ev {
                 Event::Query(q) => shown = Some(q.query.clone()),
@@ -68,26 +90,98 @@ impl ReplayView {
                 Event::Undo { .. } => {
                     steps.pop();
                 }
+                Event::Phase {
+                    scenarios: Some(sc),
+                    ..
+                } => scenarios = Some(sc.clone()),
+                Event::Likert(rec) => {
+                    let known = scenarios
+                        .get_or_insert_with(crate::world::scenario_file::builtin_scenarios);
+                    let (Some(sc), Some(condition)) = (
+                        known.iter().find(|s| s.name == rec.scenario),
+                        Condition::parse(&rec.condition),
+                    ) else {
+                        continue;
+                    };
+                    let (controls, human) =
+                        crate::likert::optimal_trajectory(world, bounds, sc, &rec.weights, planner);
+                    ratings.push(ReplayRating {
+                        item: LikertItem {
+                            scenario: sc.clone(),
+                            condition,
+                            weights: rec.weights,
+                            controls,
+                            human,
+                            other: sc.scenario.other_trajectory(world),
+                        },
+                        rating: rec.rating,
+                    });
+                }
+                Event::LikertUndo { .. } => {
+                    ratings.pop();
+                }
                 _ => {}
             }
         }
         ReplayView {
             world: world.model,
             steps,
+            ratings,
             current: 0,
             title,
         }
     }
 
-    /// Draw the step shown (cannot change the model).
+    /// Queries and ratings in all.
+    pub fn len(&self) -> usize {
+        self.steps.len() + self.ratings.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Draw the query or rating shown (cannot change the model).
     pub fn draw(&self, frame: &mut Frame) {
         let Some([title, body, footer]) = screen_areas(frame) else {
             return;
         };
-        let Some(s) = self.steps.get(self.current) else {
+        frame.render_widget(Paragraph::new(" <-/-> previous/next   q quit"), footer);
+        if let Some(s) = self.steps.get(self.current) {
+            self.draw_query(frame, title, body, s);
+        } else if let Some(r) = self.ratings.get(self.current - self.steps.len()) {
+            self.draw_rating(frame, title, body, r);
+        } else {
             frame.render_widget(Paragraph::new("This session holds no answers yet."), body);
-            return;
-        };
+        }
+    }
+
+    fn pane<'a>(
+        title: &'a str,
+        human: &'a Trajectory,
+        other: &'a Trajectory,
+        y_range: (f64, f64),
+    ) -> PlotPane<'a> {
+        PlotPane {
+            title,
+            human,
+            other,
+            y_range,
+            step: crate::world::HORIZON,
+            playing: false,
+            braille: false,
+            color: super::color_enabled(),
+            step_seconds: crate::world::car::Dynamics::default().dt,
+        }
+    }
+
+    fn draw_query(
+        &self,
+        frame: &mut Frame,
+        title: ratatui::layout::Rect,
+        body: ratatui::layout::Rect,
+        s: &ReplayStep,
+    ) {
         frame.render_widget(
             Paragraph::new(format!(
                 " drivepref replay -- query {} of {}  ({})",
@@ -97,32 +191,16 @@ impl ReplayView {
             )),
             title,
         );
-        let [pa, pb, side] = Layout::horizontal([
-            Constraint::Fill(1),
-            Constraint::Fill(1),
-            Constraint::Length(28),
-        ])
-        .areas(body);
-        let road = Road::default();
+        let [pa, pb, side] = elicit_layout(body);
         let range = y_range(&[&s.a, &s.b, &s.other]);
         for (name, human, pane, letter) in [("A", &s.a, pa, Answer::A), ("B", &s.b, pb, Answer::B)]
         {
-            let chosen = if s.answer == letter { " (chosen)" } else { "" };
-            let b = block(&format!("{name}{chosen}"));
-            let inner = b.inner(pane);
-            frame.render_widget(b, pane);
-            frame.render_widget(
-                LanePlot {
-                    road: &road,
-                    human,
-                    other: &s.other,
-                    step: 5,
-                    y_range: range,
-                    braille: false,
-                    color: false,
-                },
-                inner,
-            );
+            let chosen = if s.answer == letter {
+                format!("{name} (chosen)")
+            } else {
+                name.to_string()
+            };
+            Self::pane(&chosen, human, &s.other, range).draw(frame, pane);
         }
         let b = block("posterior after");
         let inner = b.inner(side);
@@ -131,11 +209,12 @@ impl ReplayView {
             Line::raw(format!("answer: {}", s.answer.letter())),
             Line::raw(""),
         ];
+        let bar_w = if inner.width >= 34 { 15 } else { 9 };
         for (i, name) in self.world.feature_names().iter().enumerate() {
             let name: String = name.chars().take(10).collect();
             lines.push(Line::raw(format!(
                 "{name:<10} {} {:+.2}",
-                weight_bar(s.mean_after[i], 0.0, 9),
+                weight_bar(s.mean_after[i], 0.0, bar_w),
                 s.mean_after[i]
             )));
         }
@@ -144,10 +223,44 @@ impl ReplayView {
             lines.push(Line::raw(format!("m = {m:.4}")));
         }
         frame.render_widget(Paragraph::new(lines), inner);
+    }
+
+    fn draw_rating(
+        &self,
+        frame: &mut Frame,
+        title: ratatui::layout::Rect,
+        body: ratatui::layout::Rect,
+        r: &ReplayRating,
+    ) {
+        let k = self.current - self.steps.len() + 1;
         frame.render_widget(
-            Paragraph::new(" <-/-> previous/next query   q quit"),
-            footer,
+            Paragraph::new(format!(
+                " drivepref replay -- rating {k} of {}  ({})",
+                self.ratings.len(),
+                self.title
+            )),
+            title,
         );
+        let [plot, side] = likert_layout(body);
+        let items: Vec<LikertItem> = self.ratings.iter().map(|r| r.item.clone()).collect();
+        let range = super::view::scenario_range(&items, &r.item.scenario.name);
+        Self::pane("how the car drove", &r.item.human, &r.item.other, range).draw(frame, plot);
+        let b = block("rated");
+        let inner = b.inner(side);
+        frame.render_widget(b, side);
+        let label = match r.item.condition {
+            Condition::Learned => "w*, the learned reward",
+            Condition::Slight => "w1, a slight perturbation",
+            Condition::Large => "w2, a large perturbation",
+        };
+        let lines = vec![
+            Line::raw(format!("scenario: {}", r.item.scenario.name)),
+            Line::raw(r.item.scenario.description.clone()),
+            Line::raw(""),
+            Line::raw(format!("trajectory of {label}")),
+            Line::raw(format!("rated {} of 7", r.rating)),
+        ];
+        frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
     }
 }
 
@@ -168,7 +281,7 @@ pub fn run(mut view: ReplayView) -> io::Result<()> {
                     }
                     KeyCode::Left => view.current = view.current.saturating_sub(1),
                     KeyCode::Right => {
-                        view.current = (view.current + 1).min(view.steps.len().saturating_sub(1))
+                        view.current = (view.current + 1).min(view.len().saturating_sub(1))
                     }
                     _ => {}
                 }

@@ -110,20 +110,107 @@ pub fn block(title: &str) -> Block<'static> {
         .title(format!(" {title} "))
 }
 
-fn draw_elicit(app: &App, frame: &mut Frame, area: Rect) {
+/// The elicitation screen's panes: A, B and the side panel (the replay viewer's too).
+pub fn elicit_layout(area: Rect) -> [Rect; 3] {
     let side_w = if area.width >= 110 { 36 } else { 28 };
-    let [a_area, b_area, side] = Layout::horizontal([
+    Layout::horizontal([
         Constraint::Fill(1),
         Constraint::Fill(1),
         Constraint::Length(side_w),
     ])
-    .areas(area);
-    let road = Road::default();
+    .areas(area)
+}
+
+/// The Likert screen's panes: the plot and the side panel (the replay viewer's too).
+pub fn likert_layout(area: Rect) -> [Rect; 2] {
+    Layout::horizontal([Constraint::Fill(1), Constraint::Fill(1)]).areas(area)
+}
+
+/// One bordered lane plot with its legend and note lines: what every screen draws a
+/// trajectory with.
+pub struct PlotPane<'a> {
+    pub title: &'a str,
+    pub human: &'a crate::world::Trajectory,
+    pub other: &'a crate::world::Trajectory,
+    pub y_range: (f64, f64),
+    pub step: usize,
+    pub playing: bool,
+    pub braille: bool,
+    pub color: bool,
+    pub step_seconds: f64,
+}
+
+impl PlotPane<'_> {
+    /// The pane as `app` shows it (its playback, renderer and colour).
+    fn of<'a>(
+        app: &App,
+        title: &'a str,
+        human: &'a crate::world::Trajectory,
+        other: &'a crate::world::Trajectory,
+        y_range: (f64, f64),
+    ) -> PlotPane<'a> {
+        PlotPane {
+            title,
+            human,
+            other,
+            y_range,
+            step: app.playback.step,
+            playing: app.playback.playing,
+            braille: app.plot == crate::config::PlotStyle::Braille,
+            color: app.color,
+            step_seconds: app.step_seconds,
+        }
+    }
+
+    pub fn draw(&self, frame: &mut Frame, pane: Rect) {
+        let b = block(self.title);
+        let inner = b.inner(pane);
+        frame.render_widget(b, pane);
+        let [plot, legend, note] = Layout::vertical([
+            Constraint::Min(3),
+            Constraint::Length(1),
+            Constraint::Length(1),
+        ])
+        .areas(inner);
+        let road = Road::default();
+        frame.render_widget(
+            LanePlot {
+                road: &road,
+                human: self.human,
+                other: self.other,
+                step: self.step,
+                y_range: self.y_range,
+                braille: self.braille,
+                color: self.color,
+            },
+            plot,
+        );
+        let t = self.step as f64 * self.step_seconds;
+        let state = if self.playing { ">" } else { " " };
+        frame.render_widget(
+            Paragraph::new(format!("o you r other {state}t={t:.1}s")),
+            legend,
+        );
+        let seen = Happenings::up_to(self.human, self.other, self.step, X_RANGE);
+        let style = if self.color {
+            Style::default().add_modifier(Modifier::BOLD)
+        } else {
+            Style::default()
+        };
+        frame.render_widget(
+            Paragraph::new(seen.note(self.step_seconds)).style(style),
+            note,
+        );
+    }
+}
+
+fn draw_elicit(app: &App, frame: &mut Frame, area: Rect) {
+    let [a_area, b_area, side] = elicit_layout(area);
     match &app.query {
         Some(q) => {
             let range = y_range(&[&q.a, &q.b, &q.other]);
             for (title, human, pane) in [("A", &q.a, a_area), ("B", &q.b, b_area)] {
-                draw_plot_pane(app, frame, pane, title, &road, human, &q.other, range);
+                PlotPane::of(app, title, human, &q.other, range).draw(frame, pane);
             }
         }
         None => {
@@ -135,49 +222,15 @@ fn draw_elicit(app: &App, frame: &mut Frame, area: Rect) {
     draw_side(app, frame, side);
 }
 
-#[allow(clippy::too_many_arguments)]
-fn draw_plot_pane(
-    app: &App,
-    frame: &mut Frame,
-    pane: Rect,
-    title: &str,
-    road: &Road,
-    human: &crate::world::Trajectory,
-    other: &crate::world::Trajectory,
-    range: (f64, f64),
-) {
-    let b = block(title);
-    let inner = b.inner(pane);
-    frame.render_widget(b, pane);
-    let [plot, legend, note] = Layout::vertical([
-        Constraint::Min(3),
-        Constraint::Length(1),
-        Constraint::Length(1),
-    ])
-    .areas(inner);
-    frame.render_widget(
-        LanePlot {
-            road,
-            human,
-            other,
-            step: app.playback.step,
-            y_range: range,
-            braille: app.plot == crate::config::PlotStyle::Braille,
-            color: app.color,
-        },
-        plot,
-    );
-    let t = app.playback.step as f64 * app.step_seconds;
-    let state = if app.playback.playing { ">" } else { " " };
-    frame.render_widget(
-        Paragraph::new(format!("o you r other {state}t={t:.1}s")),
-        legend,
-    );
-    let seen = Happenings::up_to(human, other, app.playback.step, X_RANGE);
-    frame.render_widget(
-        Paragraph::new(seen.note(app.step_seconds)).style(bold(app)),
-        note,
-    );
+/// The y-range of a Likert item: one scale for every item of its scenario, so its items
+/// compare at a glance.
+pub fn scenario_range(items: &[crate::likert::LikertItem], scenario: &str) -> (f64, f64) {
+    let same: Vec<&crate::world::Trajectory> = items
+        .iter()
+        .filter(|it| it.scenario.name == scenario)
+        .flat_map(|it| [&it.human, &it.other])
+        .collect();
+    y_range(&same)
 }
 
 /// A signed bar of a weight in [−1, 1]: centre `|`, mean `=`, spread `.`.
@@ -268,27 +321,9 @@ fn draw_likert(app: &App, frame: &mut Frame, area: Rect, i: usize) {
     let Some(item) = app.likert.get(i) else {
         return;
     };
-    let [plot_area, side] =
-        Layout::horizontal([Constraint::Fill(1), Constraint::Fill(1)]).areas(area);
-    let road = Road::default();
-    // One vertical scale for every item of a scenario, so its items compare at a glance.
-    let same: Vec<&crate::world::Trajectory> = app
-        .likert
-        .iter()
-        .filter(|it| it.scenario.name == item.scenario.name)
-        .flat_map(|it| [&it.human, &it.other])
-        .collect();
-    let range = y_range(&same);
-    draw_plot_pane(
-        app,
-        frame,
-        plot_area,
-        "how the car drives",
-        &road,
-        &item.human,
-        &item.other,
-        range,
-    );
+    let [plot_area, side] = likert_layout(area);
+    let range = scenario_range(&app.likert, &item.scenario.name);
+    PlotPane::of(app, "how the car drives", &item.human, &item.other, range).draw(frame, plot_area);
     let b = block("rate it");
     let inner = b.inner(side);
     frame.render_widget(b, side);

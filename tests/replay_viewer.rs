@@ -1,0 +1,116 @@
+//! `drivepref replay`: the viewer draws a recorded session in the live screens' layout and scale,
+//! its Likert ratings too; `--text` prints the posterior mean after each answer; `export` of a
+//! session without answers says nothing was learned.
+
+mod common;
+use common::*;
+use drivepref::session::{read_journal, replay};
+use drivepref::tui::replay::ReplayView;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+
+fn screen(view: &ReplayView, w: u16, h: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
+    t.draw(|f| view.draw(f)).expect("draw");
+    let buf = t.backend().buffer().clone();
+    (0..h)
+        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_viewer_shows_queries_and_ratings_as_they_were_shown() {
+    let dir = temp_dir("replay-viewer");
+    let j = dir.join("s.jsonl");
+    let js = j.to_str().expect("utf-8");
+    let out = run(&[
+        "oracle",
+        "--queries",
+        "3",
+        "--likert",
+        "--teacher",
+        "persona:cautious",
+        "--session",
+        js,
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let journal = read_journal(&j).expect("journal");
+    let cfg = replay::header_config(js, &journal.header).expect("config");
+    let mut view = ReplayView::from_journal(
+        &cfg.engine.world,
+        &cfg.engine.bounds,
+        &cfg.engine.synthesis.planner,
+        &journal,
+        "s.jsonl".into(),
+    );
+    let rebuilt = replay::rebuild(js, &journal).expect("rebuilt");
+    assert_eq!(view.steps.len(), 3);
+    assert_eq!(view.ratings.len(), rebuilt.likert.len());
+    assert!(!view.ratings.is_empty());
+    let q = screen(&view, 80, 24);
+    assert!(
+        q.contains("query 1 of 3") && q.contains("posterior after"),
+        "{q}"
+    );
+    // The live screen's panes: the legend and the note line under each plot.
+    assert_eq!(q.matches("o you r other").count(), 2, "{q}");
+    // Each rating, replanned for its recorded weights, in the Likert screen's layout.
+    view.current = 3;
+    let r = screen(&view, 80, 24);
+    let first = &rebuilt.likert[0];
+    assert!(
+        r.contains(&format!("rating 1 of {}", view.ratings.len())),
+        "{r}"
+    );
+    assert!(r.contains(&format!("scenario: {}", first.scenario)), "{r}");
+    assert!(r.contains(&format!("rated {} of 7", first.rating)), "{r}");
+    assert_eq!(view.ratings[0].item.weights, first.weights);
+    // The same scenario's items share one vertical scale, as on the live screen.
+    let live = drivepref::tui::view::scenario_range(
+        &view
+            .ratings
+            .iter()
+            .map(|r| r.item.clone())
+            .collect::<Vec<_>>(),
+        &first.scenario,
+    );
+    let alone = drivepref::tui::lane_plot::y_range(&[
+        &view.ratings[0].item.human,
+        &view.ratings[0].item.other,
+    ]);
+    assert!(live.0 <= alone.0 + 1e-12 && live.1 >= alone.1 - 1e-12);
+
+    // --text: the posterior mean after each answer, as the journal recorded it.
+    let text = stdout(&run(&["replay", "--text", js]));
+    let lines: Vec<&str> = text.lines().filter(|l| l.starts_with("query")).collect();
+    assert_eq!(lines.len(), 3, "{text}");
+    let m = rebuilt.means[2];
+    let expected: Vec<String> = m
+        .iter()
+        .take(cfg.engine.world.feature_count())
+        .map(|x| format!("{x:+.3}"))
+        .collect();
+    assert!(
+        lines[2].ends_with(&format!("mean_after=[{}]", expected.join(", "))),
+        "{}",
+        lines[2]
+    );
+
+    // export of a session that holds no answers: nothing learned, exit 1, nothing on stdout.
+    let text = std::fs::read_to_string(&j).expect("journal");
+    let empty = dir.join("empty.jsonl");
+    std::fs::write(
+        &empty,
+        text.lines().next().expect("header").to_string() + "\n",
+    )
+    .expect("write");
+    let out = run(&["export", empty.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stdout(&out).is_empty());
+    assert!(
+        stderr(&out).contains("nothing was learned"),
+        "{}",
+        stderr(&out)
+    );
+}
