@@ -264,11 +264,88 @@ pub fn normalized(w: &[f64]) -> Result<Weights, String> {
     if arr.iter().any(|x| !x.is_finite()) {
         return Err("weights must be finite numbers".into());
     }
-    let n = norm(&arr);
-    if n == 0.0 {
+    // Scaled by the largest entry first, so that [1e300, 0, 0, 1e300, 0] is not lost to an
+    // overflowing norm.
+    let largest = arr.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if largest == 0.0 {
         return Err("weights must not all be zero".into());
     }
-    Ok(arr.map(|x| x / n))
+    let scaled = arr.map(|x| x / largest);
+    let n = norm(&scaled);
+    Ok(scaled.map(|x| x / n))
+}
+
+/// A range of a setting: `[lo, hi]`, or `(lo, hi]` when `open_below`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub lo: f64,
+    pub hi: f64,
+    pub open_below: bool,
+}
+
+impl Range {
+    pub const fn closed(lo: f64, hi: f64) -> Self {
+        Range {
+            lo,
+            hi,
+            open_below: false,
+        }
+    }
+    pub const fn above(lo: f64, hi: f64) -> Self {
+        Range {
+            lo,
+            hi,
+            open_below: true,
+        }
+    }
+    /// Whether `v` is a finite number inside.
+    pub fn contains(&self, v: f64) -> bool {
+        v.is_finite()
+            && v <= self.hi
+            && (if self.open_below {
+                v > self.lo
+            } else {
+                v >= self.lo
+            })
+    }
+}
+
+impl std::fmt::Display for Range {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let open = if self.open_below { "(" } else { "[" };
+        write!(f, "{open}{}, {}]", self.lo, self.hi)
+    }
+}
+
+/// The range of every numeric setting: each keeps a run finite and finishing (a dt of 9e18 or a
+/// friction of 1e20 made the planner's line search loop; 10^14 samples aborted on allocation).
+/// README's "Configuration" lists them.
+pub mod ranges {
+    use super::Range;
+    /// Seconds per step (the original 0.2).
+    pub const DT: Range = Range::above(0.0, 1.0);
+    pub const FRICTION: Range = Range::closed(0.0, 10.0);
+    /// Rationality β (the road world's 70; the paper's 1).
+    pub const BETA: Range = Range::above(0.0, 10_000.0);
+    pub const LOG_SD: Range = Range::above(0.0, 10.0);
+    /// |w·ψ| ≤ 2 for unit w and clipped ψ: a larger margin makes every answer a tie.
+    pub const TIE_MARGIN: Range = Range::closed(0.0, 2.0);
+    pub const SAMPLES: Range = Range::closed(1.0, 100_000.0);
+    pub const BURN_IN: Range = Range::closed(0.0, 1_000_000.0);
+    pub const THIN: Range = Range::closed(1.0, 1_000.0);
+    pub const ADAPT_INTERVAL: Range = Range::closed(1.0, 1_000_000.0);
+    pub const INITIAL_SD: Range = Range::above(0.0, 10.0);
+    /// burn_in + samples × thin per query (the paper's 21,000).
+    pub const MAX_SAMPLER_STEPS: f64 = 10_000_000.0;
+    pub const ITERS: Range = Range::closed(1.0, 100_000.0);
+    pub const CANDIDATES: Range = Range::closed(1.0, 100_000.0);
+    pub const TOLERANCE: Range = Range::closed(0.0, 1.0);
+    /// Queries of a run or a session.
+    pub const QUERIES: Range = Range::closed(1.0, 100_000.0);
+    /// The information of one answer is at most log2(3) bits.
+    pub const STOP_BELOW_BITS: Range = Range::closed(0.0, 2.0);
+    /// Runs per arm of an experiment.
+    pub const RUNS: Range = Range::closed(1.0, 100_000.0);
 }
 
 /// The named presets of `--preset`.
@@ -364,25 +441,13 @@ impl Config {
             }
             e
         };
-        let positive = |section: &str, key: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+        // Every number has a range a run can finish in (README, "Configuration"); the lower
+        // end is open for `(lo` and closed for `[lo`.
+        let within = |section: &str, key: &str, v: f64, range: Range| {
+            if range.contains(v) {
                 Ok(())
             } else {
-                Err(err(section, key, format!("must be a number > 0, got {v}")))
-            }
-        };
-        let non_negative = |section: &str, key: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(err(section, key, format!("must be ≥ 0, got {v}")))
-            }
-        };
-        let at_least_one = |section: &str, key: &str, v: u64| {
-            if v >= 1 {
-                Ok(())
-            } else {
-                Err(err(section, key, format!("must be ≥ 1, got {v}")))
+                Err(err(section, key, format!("must be in {range}, got {v}")))
             }
         };
         let w = &self.world;
@@ -393,8 +458,8 @@ impl Config {
                 format!("unknown world model `{}`: expected road or paper", w.model),
             )
         })?;
-        positive("world", "dt", w.dt)?;
-        non_negative("world", "friction", w.friction)?;
+        within("world", "dt", w.dt, ranges::DT)?;
+        within("world", "friction", w.friction, ranges::FRICTION)?;
         let p = &self.posterior;
         let rule = UpdateRule::parse(&p.update).ok_or_else(|| {
             err(
@@ -406,10 +471,15 @@ impl Config {
                 ),
             )
         })?;
-        positive("posterior", "beta", p.beta)?;
-        positive("posterior", "beta_log_sd", p.beta_log_sd)?;
-        positive("posterior", "tie_margin_log_sd", p.tie_margin_log_sd)?;
-        non_negative("posterior", "tie_margin", p.tie_margin)?;
+        within("posterior", "beta", p.beta, ranges::BETA)?;
+        within("posterior", "beta_log_sd", p.beta_log_sd, ranges::LOG_SD)?;
+        within(
+            "posterior",
+            "tie_margin_log_sd",
+            p.tie_margin_log_sd,
+            ranges::LOG_SD,
+        )?;
+        within("posterior", "tie_margin", p.tie_margin, ranges::TIE_MARGIN)?;
         if p.learn_tie_margin && p.tie_margin <= 0.0 {
             return Err(err(
                 "posterior",
@@ -447,10 +517,27 @@ impl Config {
             delta: param(p.tie_margin, p.learn_tie_margin, p.tie_margin_log_sd),
             lapse: p.lapse,
         };
-        at_least_one("posterior", "samples", p.samples as u64)?;
-        at_least_one("posterior", "thin", p.thin as u64)?;
-        at_least_one("posterior", "adapt_interval", p.adapt_interval as u64)?;
-        positive("posterior", "initial_sd", p.initial_sd)?;
+        within("posterior", "samples", p.samples as f64, ranges::SAMPLES)?;
+        within("posterior", "burn_in", p.burn_in as f64, ranges::BURN_IN)?;
+        within("posterior", "thin", p.thin as f64, ranges::THIN)?;
+        within(
+            "posterior",
+            "adapt_interval",
+            p.adapt_interval as f64,
+            ranges::ADAPT_INTERVAL,
+        )?;
+        within("posterior", "initial_sd", p.initial_sd, ranges::INITIAL_SD)?;
+        let steps = p.burn_in as f64 + p.samples as f64 * p.thin as f64;
+        if steps > ranges::MAX_SAMPLER_STEPS {
+            return Err(err(
+                "posterior",
+                "samples",
+                format!(
+                    "burn_in + samples × thin is {steps} sampler steps per query, more than {}",
+                    ranges::MAX_SAMPLER_STEPS
+                ),
+            ));
+        }
         let s = &self.synthesis;
         let acquisition = Acquisition::parse(&s.acquisition).ok_or_else(|| {
             err(
@@ -470,9 +557,19 @@ impl Config {
                     .into(),
             ));
         }
-        at_least_one("synthesis", "max_iters", s.max_iters)?;
-        at_least_one("synthesis", "planner_max_iters", s.planner_max_iters)?;
-        at_least_one("synthesis", "candidates", s.candidates as u64)?;
+        within("synthesis", "max_iters", s.max_iters as f64, ranges::ITERS)?;
+        within(
+            "synthesis",
+            "planner_max_iters",
+            s.planner_max_iters as f64,
+            ranges::ITERS,
+        )?;
+        within(
+            "synthesis",
+            "candidates",
+            s.candidates as f64,
+            ranges::CANDIDATES,
+        )?;
         if s.restarts > 1000 {
             return Err(err(
                 "synthesis",
@@ -480,8 +577,8 @@ impl Config {
                 format!("must be ≤ 1000, got {}", s.restarts),
             ));
         }
-        non_negative("synthesis", "tol_grad", s.tol_grad)?;
-        non_negative("synthesis", "tol_cost", s.tol_cost)?;
+        within("synthesis", "tol_grad", s.tol_grad, ranges::TOLERANCE)?;
+        within("synthesis", "tol_cost", s.tol_cost, ranges::TOLERANCE)?;
         let o = &self.oracle;
         let method = Method::parse(&o.method).ok_or_else(|| {
             err(
@@ -526,10 +623,15 @@ impl Config {
                 ),
             ));
         }
-        at_least_one("oracle", "queries", o.queries as u64)?;
+        within("oracle", "queries", o.queries as f64, ranges::QUERIES)?;
         let t = &self.tui;
-        at_least_one("tui", "queries", t.queries as u64)?;
-        non_negative("tui", "stop_below_bits", t.stop_below_bits)?;
+        within("tui", "queries", t.queries as f64, ranges::QUERIES)?;
+        within(
+            "tui",
+            "stop_below_bits",
+            t.stop_below_bits,
+            ranges::STOP_BELOW_BITS,
+        )?;
         let plot = PlotStyle::parse(&t.plot).ok_or_else(|| {
             err(
                 "tui",

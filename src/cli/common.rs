@@ -82,8 +82,12 @@ pub fn resolve(
         cfg.oracle.seed = seed;
     }
     if let Some(q) = args.queries {
-        if q == 0 {
-            return Err(InputError::flag("--queries", "must be ≥ 1"));
+        let range = drivepref::config::ranges::QUERIES;
+        if !range.contains(q as f64) {
+            return Err(InputError::flag(
+                "--queries",
+                format!("must be in {range}, got {q}"),
+            ));
         }
         if queries_into_tui {
             cfg.tui.queries = q;
@@ -182,7 +186,7 @@ pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, In
         ));
     }
     writer
-        .cut_to(opened.journal.valid_len)
+        .cut_to(opened.journal.valid_len, opened.journal.header_unterminated)
         .map_err(|e| InputError::new(&shown, format!("cannot append: {e}")))?;
     Ok(Resumed {
         config: opened.config,

@@ -146,8 +146,12 @@ fn settings(args: &ExperimentArgs) -> Result<Vec<(String, ValidConfig)>, InputEr
 
 /// Turn the arguments into the plan: settings × teachers × methods (× query spaces).
 fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
-    if args.runs == 0 {
-        return Err(InputError::flag("--runs", "must be ≥ 1"));
+    let range = drivepref::config::ranges::RUNS;
+    if !range.contains(args.runs as f64) {
+        return Err(InputError::flag(
+            "--runs",
+            format!("must be in {range}, got {}", args.runs),
+        ));
     }
     if args.jobs == Some(0) {
         return Err(InputError::flag("--jobs", "must be ≥ 1"));

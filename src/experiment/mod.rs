@@ -128,6 +128,8 @@ pub struct LikertRun {
     pub ratings: Vec<(String, Condition, u8, Vec<Rule>)>,
     /// w* items whose trajectory breaks one of the teacher's hard rules.
     pub rules_broken: usize,
+    /// Perturbations not shown: no visible difference from w*'s trajectory.
+    pub dropped: usize,
 }
 
 /// The finished runs, in (arm, run) order, and whether the experiment was stopped early.
@@ -299,6 +301,7 @@ fn run_one(
                 })
                 .collect(),
             rules_broken: report.rules_broken,
+            dropped: report.dropped,
         })
     } else {
         None

@@ -406,9 +406,17 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
             cell(Condition::Large),
         );
     }
+    let dropped: usize = outcome
+        .results
+        .iter()
+        .filter_map(|r| r.likert.as_ref())
+        .map(|l| l.dropped)
+        .sum();
     let _ = writeln!(
         s,
-        "\nw* is the learned E[w]; w1 and w2 perturb it by 0.1 and 1 times its norm. Hard rules: \
+        "\nw* is the learned E[w]; w1 and w2 perturb it by 0.1 and 1 times its norm, the noise \
+         doubled after every 10 draws until the trajectory differs visibly from w*'s; \
+         {dropped} perturbation(s) never did in 30 draws and were not rated. Hard rules: \
          a persona's own (README, \"Teachers\"); for any other teacher, no contact."
     );
 }

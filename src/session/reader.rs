@@ -15,6 +15,9 @@ pub struct Journal {
     pub torn_line: Option<usize>,
     /// Byte length of the valid part (header and whole events).
     pub valid_len: u64,
+    /// The header is whole but its newline is missing (a crash right after writing it): an
+    /// append must first end the line.
+    pub header_unterminated: bool,
 }
 
 /// Read and check a journal.
@@ -51,9 +54,17 @@ pub fn parse_journal(source: &str, bytes: &[u8]) -> Result<Journal, InputError> 
     let mut events = Vec::new();
     let mut torn_line = None;
     let mut valid_len = 0u64;
+    let mut header_unterminated = false;
     for (n, (offset, raw, complete)) in lines.iter().enumerate() {
         let line_no = n + 1;
         let err = |msg: String| InputError::new(source, msg).at_line(line_no);
+        // Every line is written with its newline in one write before it counts (and before
+        // anything is printed about it): a last line without one was cut by a crash, wherever
+        // the cut fell (inside a multi-byte UTF-8 character too).
+        if header.is_some() && line_no == last && !*complete {
+            torn_line = Some(line_no);
+            continue;
+        }
         let text = std::str::from_utf8(raw).map_err(|_| err("not UTF-8 text".into()))?;
         if text.trim().is_empty() {
             if line_no == 1 {
@@ -83,13 +94,8 @@ pub fn parse_journal(source: &str, bytes: &[u8]) -> Result<Journal, InputError> 
             let h: Header = serde_json::from_value(value)
                 .map_err(|e| err(format!("bad session header: {e}")))?;
             header = Some(h);
+            header_unterminated = !*complete;
         } else {
-            // Every line is written with its newline in one write before it counts (and before
-            // anything is printed about it): a last line without one was cut by a crash.
-            if line_no == last && !*complete {
-                torn_line = Some(line_no);
-                continue;
-            }
             match serde_json::from_str::<Event>(text) {
                 Ok(ev) => events.push((line_no, ev)),
                 Err(e) => return Err(err(format!("bad event: {e}"))),
@@ -103,5 +109,6 @@ pub fn parse_journal(source: &str, bytes: &[u8]) -> Result<Journal, InputError> 
         events,
         torn_line,
         valid_len,
+        header_unterminated,
     })
 }

@@ -110,9 +110,14 @@ impl JournalWriter {
         Ok(JournalWriter { file })
     }
 
-    /// Cut a torn last line off: keep the first `valid_len` bytes.
-    pub fn cut_to(&mut self, valid_len: u64) -> io::Result<()> {
+    /// Cut a torn last line off: keep the first `valid_len` bytes; `end_line` ends a last line
+    /// whose newline is missing (a whole header cut just before it), so that the next event
+    /// starts on a line of its own.
+    pub fn cut_to(&mut self, valid_len: u64, end_line: bool) -> io::Result<()> {
         self.file.set_len(valid_len)?;
+        if end_line {
+            self.file.write_all(b"\n")?;
+        }
         self.file.sync_all()
     }
 

@@ -268,31 +268,49 @@ pub struct Worker {
     pub requests: Sender<Request>,
     pub replies: Receiver<Reply>,
     handle: Option<JoinHandle<()>>,
+    /// Closed when the worker's thread ends.
+    finished: Receiver<()>,
 }
+
+/// How long quitting waits for a request in progress (a journal line takes milliseconds; a
+/// query being synthesized may take much longer and is not waited for).
+pub const SHUTDOWN_WAIT: std::time::Duration = std::time::Duration::from_secs(2);
 
 impl Worker {
     pub fn spawn(mut task: EngineTask) -> Self {
         let (req_tx, req_rx) = channel::<Request>();
         let (rep_tx, rep_rx) = channel::<Reply>();
+        let (done_tx, done_rx) = channel::<()>();
         let handle = std::thread::spawn(move || {
             for r in req_rx {
                 if rep_tx.send(task.handle(r)).is_err() {
                     break;
                 }
             }
+            drop(done_tx);
         });
         Worker {
             requests: req_tx,
             replies: rep_rx,
             handle: Some(handle),
+            finished: done_rx,
         }
     }
 
-    /// Stop taking requests; wait for the one in progress (its journal line is then complete).
+    /// Stop taking requests; wait up to [`SHUTDOWN_WAIT`] for the one in progress (a journal
+    /// line is then complete). A worker still busy after that (a long synthesis) is left to the
+    /// process's exit: every answer is already journalled, and a line cut mid-write is a torn
+    /// last line, which reading tolerates. So quitting never hangs.
     pub fn shutdown(mut self) {
         let (dead, _) = channel();
         self.requests = dead;
-        if let Some(h) = self.handle.take() {
+        let ended = matches!(
+            self.finished.recv_timeout(SHUTDOWN_WAIT),
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected)
+        );
+        if let Some(h) = self.handle.take()
+            && ended
+        {
             let _ = h.join();
         }
     }

@@ -91,20 +91,21 @@ pub fn parse_scenario(source: &str, text: &str) -> Result<NamedScenario, InputEr
             ("heading_deg", car.heading_deg),
             ("speed", car.speed),
         ] {
-            if !v.is_finite() {
+            // A range a person can see and the planner can work in: the drawn pane is
+            // x ∈ [−0.3, 0.3]; a speed of 1e300 never finished planning.
+            let (lo, hi) = match key {
+                "x" => (-0.3, 0.3),
+                "y" => (-2.0, 2.0),
+                "heading_deg" => (-360.0, 360.0),
+                _ => (0.0, 3.0),
+            };
+            if !(v.is_finite() && v >= lo && v <= hi) {
                 return Err(err(
                     section,
                     key,
-                    format!("must be a finite number, got {v}"),
+                    format!("must be a number in [{lo}, {hi}], got {v}"),
                 ));
             }
-        }
-        if car.speed < 0.0 {
-            return Err(err(
-                section,
-                "speed",
-                format!("must be ≥ 0, got {}", car.speed),
-            ));
         }
     }
     if file.other.controls.len() != HORIZON {
