@@ -427,9 +427,13 @@ impl Config {
     pub fn load(path: &Path) -> Result<(Config, String), InputError> {
         let shown = path.display().to_string();
         let text = crate::input_error::read_regular_text(path)?;
-        let cfg: Config =
-            toml::from_str(&text).map_err(|e| InputError::from_toml(&shown, &text, &e))?;
+        let cfg = Config::parse_text(&shown, &text)?;
         Ok((cfg, text))
+    }
+
+    /// Parse config text (not yet checked); `source` names it in errors.
+    pub fn parse_text(source: &str, text: &str) -> Result<Config, InputError> {
+        toml::from_str(text).map_err(|e| InputError::from_toml(source, text, &e))
     }
 
     /// Check every value. `source` and `text` locate errors (text may be empty for defaults).

@@ -165,7 +165,14 @@ fn config_with_an_out_of_range_value() {
     let path = config_with("thin = 5", "thin = 0");
     let line = line_of(&path, "thin = 0");
     let o = run(&["oracle", "--config", path.to_str().expect("utf-8")]);
-    assert_input_error(&o, &[&format!(":{line}:"), "posterior.thin", "must be in [1, 1000], got 0"]);
+    assert_input_error(
+        &o,
+        &[
+            &format!(":{line}:"),
+            "posterior.thin",
+            "must be in [1, 1000], got 0",
+        ],
+    );
 }
 
 #[test]

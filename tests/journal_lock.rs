@@ -1,5 +1,6 @@
 //! One writer at a time: while `oracle --resume` continues a journal, a second resume of it is
-//! refused (exit 2, "in use"), and the journal stays valid with every answer once.
+//! refused (exit 2, "in use") in 20 of 20 rounds, and the journal stays valid with every answer
+//! once.
 
 mod common;
 use common::*;
@@ -30,9 +31,12 @@ fn interrupted(path: &std::path::Path) {
 #[test]
 fn a_second_writer_is_refused_and_the_journal_stays_valid() {
     let dir = temp_dir("lock");
-    for round in 0..5 {
+    // One interrupted session, copied for each of the 20 rounds.
+    let original = dir.join("interrupted.jsonl");
+    interrupted(&original);
+    for round in 0..20 {
         let path = dir.join(format!("s{round}.jsonl"));
-        interrupted(&path);
+        std::fs::copy(&original, &path).expect("copy");
         let first = Command::new(bin())
             .args(["oracle", "--resume"])
             .arg(&path)

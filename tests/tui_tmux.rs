@@ -327,3 +327,43 @@ fn a_session_killed_during_the_ratings_resumes_at_the_next_item() {
         assert!(stdout(&out).contains("mismatch:"), "{}", stdout(&out));
     }
 }
+
+/// q (then y) quits within seconds while the engine is busy synthesizing a query that would take
+/// minutes: quitting never waits for the worker.
+#[test]
+fn quit_works_while_the_engine_is_busy() {
+    if !has_tmux() {
+        return;
+    }
+    let dir = temp_dir("tmux-busy");
+    let journal = dir.join("s.jsonl");
+    let cfg = config_with("restarts = ", "restarts = 1000 #");
+    let text = std::fs::read_to_string(&cfg).expect("config");
+    let slow = text.replacen("max_iters = ", "max_iters = 100000 #", 1);
+    std::fs::write(&cfg, slow).expect("write");
+    let done = dir.join("done");
+    let session = format!("drivepref-busy-{}", std::process::id());
+    let cmd = format!(
+        "NO_COLOR=1 {} run --config {} --seed 5 --session {}; touch {}; sleep 30",
+        bin().display(),
+        cfg.display(),
+        journal.display(),
+        done.display()
+    );
+    let guard = start_80x24(&session, &cmd);
+    wait_for(&session, "preparing the first query");
+    std::thread::sleep(Duration::from_millis(300));
+    tmux(&["send-keys", "-t", &session, "q"]);
+    wait_for(&session, "Quit drivepref?");
+    let asked = Instant::now();
+    tmux(&["send-keys", "-t", &session, "y"]);
+    while !done.exists() {
+        assert!(
+            asked.elapsed() < Duration::from_secs(10),
+            "quit while busy took over 10 s:\n{}",
+            capture(&session)
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    drop(guard);
+}
