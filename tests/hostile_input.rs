@@ -298,6 +298,19 @@ fn tampered_journals_fail_verify_naming_the_first_mismatch() {
         assert!(first.starts_with("mismatch: "), "{what}: {first}");
         assert!(first.contains(needle), "{what}: `{needle}` in {first}");
     }
+    // A header whose config is out of range is refused by every command that reads it.
+    let path = edited(&dir, "h.jsonl", &text, |l| {
+        let mut v: serde_json::Value = serde_json::from_str(&l[0]).expect("json");
+        v["config"]["posterior"]["samples"] = 99_999_999_999_999u64.into();
+        l[0] = v.to_string();
+    });
+    for args in [
+        vec!["replay", "--verify", path.as_str()],
+        vec!["export", path.as_str()],
+        vec!["oracle", "--resume", path.as_str()],
+    ] {
+        refused(&args, 2, "posterior.samples");
+    }
     // An undo that names an answer other than the last.
     let path = edited(&dir, "w.jsonl", &undo_text, |l| {
         let i = index_of(l, "undo", 0);
