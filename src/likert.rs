@@ -2,7 +2,7 @@
 //! trajectory optimal for the learned w* = E[w] and for two perturbations, rated 1–7 blind.
 
 use crate::optim;
-use crate::plan::plan_robust;
+use crate::plan::plan_drive;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
 use crate::session::LikertRecord;
@@ -64,8 +64,9 @@ pub const MAX_DRAWS: usize = 30;
 /// visibly (measured: every w1 item of a 2-answer session stayed within 0.03).
 pub const DRAWS_PER_LEVEL: usize = 10;
 
-/// The trajectory optimal for `w` in `scenario`, by the robust planner (many starts, the best
-/// kept): a learned reward is only as good as the trajectory it produces.
+/// The trajectory the car drives for `w` in `scenario` ([`plan_drive`]: the robust planner,
+/// many starts and the best kept, contact a hard limit in the road world): a learned reward is
+/// only as good as the trajectory it produces.
 pub fn optimal_trajectory(
     world: &World,
     bounds: &Bounds,
@@ -73,7 +74,7 @@ pub fn optimal_trajectory(
     w: &Weights,
     settings: &optim::Settings,
 ) -> ([Control<f64>; HORIZON], Trajectory) {
-    let u = plan_robust(world, bounds, &scenario.scenario, w, None, settings);
+    let u = plan_drive(world, bounds, &scenario.scenario, w, settings);
     (u, scenario.scenario.human_trajectory(world, &u))
 }
 

@@ -2,13 +2,17 @@
 //! from one start (the original's procedure, kept where the paper's method depends on it: the
 //! start of active synthesis and the non-active baseline under `--preset paper`); [`plan_robust`]
 //! runs it from many and keeps the best, and is used wherever a trajectory is planned *for* a
-//! given w (the Likert phase, exports, relative reward, and the defaults' synthesis starts).
+//! given w (relative reward, and the defaults' synthesis starts); [`plan_drive`] is what the car
+//! drives for a w (the Likert phase): the robust plan, with contact a hard limit in the road
+//! world.
 
 use crate::optim::{self, maximize_in_box};
 use crate::reward::Weights;
 use crate::rng::{Purpose, Stream};
 use crate::world::features::reward;
-use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Scenario, World, lift, value};
+use crate::world::{
+    Bounds, CONTROL_DIM, Control, HORIZON, Scenario, World, WorldModel, lift, value,
+};
 use nalgebra::{Const, U1};
 use num_dual::DualSVec64;
 
@@ -150,6 +154,47 @@ pub fn robust_starts(
     starts
 }
 
+/// Every start of [`robust_starts`] screened (best first), and the best after polishing.
+type Search = (
+    Vec<([Control<f64>; HORIZON], f64)>,
+    ([Control<f64>; HORIZON], f64),
+);
+
+fn robust_search(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    hint: Option<&[Control<f64>; HORIZON]>,
+    settings: &optim::Settings,
+) -> Search {
+    let screen = optim::Settings {
+        max_iters: SCREEN_ITERS.min(settings.max_iters),
+        ..*settings
+    };
+    let mut screened: Vec<([Control<f64>; HORIZON], f64)> = robust_starts(bounds, hint)
+        .iter()
+        .map(|s| plan_from(world, bounds, scenario, w, s, &screen))
+        .collect();
+    screened.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut best = screened[0];
+    let polish = polish_settings(settings);
+    for (u, _) in screened.iter().take(POLISHED) {
+        let polished = plan_from(world, bounds, scenario, w, u, &polish);
+        if polished.1 > best.1 {
+            best = polished;
+        }
+    }
+    (screened, best)
+}
+
+fn polish_settings(settings: &optim::Settings) -> optim::Settings {
+    optim::Settings {
+        max_iters: settings.max_iters.max(POLISH_ITERS),
+        ..*settings
+    }
+}
+
 /// The best controls for w in `scenario` over many starts ([`robust_starts`]): every start is
 /// screened by [`SCREEN_ITERS`] L-BFGS iterations, the best [`POLISHED`] are run to `settings`'
 /// limit, and the best result is kept. Deterministic.
@@ -161,27 +206,66 @@ pub fn plan_robust(
     hint: Option<&[Control<f64>; HORIZON]>,
     settings: &optim::Settings,
 ) -> [Control<f64>; HORIZON] {
-    let screen = optim::Settings {
-        max_iters: SCREEN_ITERS.min(settings.max_iters),
-        ..*settings
-    };
-    let mut screened: Vec<([Control<f64>; HORIZON], f64)> = robust_starts(bounds, hint)
+    robust_search(world, bounds, scenario, w, hint, settings)
+        .1
+        .0
+}
+
+/// Whether the human car driving `u` touches the other car at some moment of the continuous
+/// motion (the footprints of `world::geometry`, as a person sees it).
+pub fn touches(world: &World, scenario: &Scenario, u: &[Control<f64>; HORIZON]) -> bool {
+    let human = scenario.human_trajectory(world, u);
+    let other = scenario.other_trajectory(world);
+    crate::world::geometry::min_gap(&human.states, &other.states) <= 0.0
+}
+
+/// What the car drives for w: [`plan_robust`], with contact a hard limit in the `road` world.
+/// A reward is a preference, not a safety case: a learned reward that weighs speed well above
+/// collision may prefer to graze the other car (measured: 4 of 100 sporty-persona rewards did in
+/// `overtake-slow-car`). The road world already rules out what no car does (reversing); when the
+/// reward's best trajectory touches the other car, the car drives the best contact-free one the
+/// search found instead: of the screened runs and the starts themselves, the [`POLISHED`] best
+/// contact-free ones are polished, and a polish that drifts into contact keeps its contact-free
+/// start. If nothing is contact-free, the best trajectory is kept. The `paper` world, and a best trajectory that keeps clear, are
+/// exactly [`plan_robust`]'s.
+pub fn plan_drive(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    settings: &optim::Settings,
+) -> [Control<f64>; HORIZON] {
+    let (screened, best) = robust_search(world, bounds, scenario, w, None, settings);
+    if world.model != WorldModel::Road || !touches(world, scenario, &best.0) {
+        return best.0;
+    }
+    let polish = polish_settings(settings);
+    // The screened results, and the starts themselves (a start that brakes may keep clear where
+    // every screened run was drawn into contact), contact-free, best first.
+    let mut clear: Vec<([Control<f64>; HORIZON], f64)> = screened
         .iter()
-        .map(|s| plan_from(world, bounds, scenario, w, s, &screen))
+        .copied()
+        .chain(
+            robust_starts(bounds, None)
+                .into_iter()
+                .map(|u| (u, reward_of(world, scenario, w, &u))),
+        )
+        .filter(|(u, _)| !touches(world, scenario, u))
         .collect();
-    screened.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let mut best = screened[0];
-    let polish = optim::Settings {
-        max_iters: settings.max_iters.max(POLISH_ITERS),
-        ..*settings
-    };
-    for (u, _) in screened.iter().take(POLISHED) {
+    clear.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut safe: Option<([Control<f64>; HORIZON], f64)> = None;
+    for (u, value) in clear.iter().take(POLISHED) {
         let polished = plan_from(world, bounds, scenario, w, u, &polish);
-        if polished.1 > best.1 {
-            best = polished;
+        let kept = if touches(world, scenario, &polished.0) {
+            (*u, *value)
+        } else {
+            polished
+        };
+        if safe.is_none_or(|s| kept.1 > s.1) {
+            safe = Some(kept);
         }
     }
-    best.0
+    safe.map_or(best.0, |s| s.0)
 }
 
 #[cfg(test)]
@@ -258,5 +342,47 @@ mod tests {
             &optim::Settings::default(),
         );
         assert!(fast.iter().all(|c| c[1] > 0.99), "{fast:?}");
+    }
+
+    #[test]
+    fn the_car_never_drives_into_the_other_car_when_it_can_keep_clear() {
+        let world = World::road();
+        let bounds = world.bounds();
+        let settings = crate::query::SynthesisConfig::default().planner;
+        let scenarios = crate::world::scenario_file::builtin_scenarios();
+        // Rewards from one that loves contact to sporty ones that weigh speed over collision.
+        let rewards: [Weights; 4] = [
+            [0.0, 0.0, 0.3, 0.0, 1.0, 0.0],
+            [-0.1, 0.1, 0.7, 0.1, -0.3, -0.1],
+            [0.0, 0.0, 0.8, 0.0, -0.2, 0.0],
+            [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4],
+        ];
+        let mut avoided = 0;
+        for w in &rewards {
+            for sc in &scenarios {
+                let s = &sc.scenario;
+                let robust = plan_robust(&world, &bounds, s, w, None, &settings);
+                let drive = plan_drive(&world, &bounds, s, w, &settings);
+                if !touches(&world, s, &robust) {
+                    // A best trajectory that keeps clear is driven as it is.
+                    assert_eq!(drive, robust, "{}", sc.name);
+                    continue;
+                }
+                // Zero controls keep clear in every built-in scenario (scenario_file's test),
+                // so a contact-free trajectory exists: the car drives one.
+                assert!(!touches(&world, s, &drive), "{} {w:?}", sc.name);
+                assert!(reward_of(&world, s, w, &drive) <= reward_of(&world, s, w, &robust) + 1e-9);
+                avoided += 1;
+            }
+        }
+        assert!(avoided >= 5, "the test meets contact: {avoided}");
+        // The paper's world is planned exactly as before.
+        let paper = World::paper();
+        let s = &scenarios[0].scenario;
+        let w = rewards[0];
+        assert_eq!(
+            plan_drive(&paper, &paper.bounds(), s, &w, &settings),
+            plan_robust(&paper, &paper.bounds(), s, &w, None, &settings)
+        );
     }
 }
