@@ -1,8 +1,7 @@
 //! Simulated people who judge the picture, through the real binary: after 20 answers in the road
 //! world, each persona rates the learned reward's trajectories above the perturbations' (the
-//! paper's Sec. VII result), and the cautious and lane-keeping personas' learned rewards keep
-//! their hard rules in every scenario. (README's table holds the 10-run figures, sporty's
-//! contacts included.)
+//! paper's Sec. VII result), and every persona's learned reward, driven by `plan_drive`, keeps its
+//! hard rules in every scenario. (README's table holds the 10-run figures.)
 
 mod common;
 use common::*;
@@ -62,8 +61,6 @@ fn personas_rate_the_learned_reward_best() {
         let cells: Vec<&str> = row.split('|').map(str::trim).collect();
         let p: f64 = cells[8].trim_start_matches("< ").parse().expect("p");
         assert!(p < 0.01, "{persona}: {row}");
-        if persona != "sporty" {
-            assert!(cells[9].starts_with("0 of 30"), "{persona}: {row}");
-        }
+        assert!(cells[9].starts_with("0 of 30"), "{persona}: {row}");
     }
 }
