@@ -453,3 +453,56 @@ fn motion_contact_and_leaving_are_drawn() {
         }
     }
 }
+
+/// A rating taken back with `u` is journalled (`likert_undo`), the item is rated again, and the
+/// journal reads back with one rating per item, which `replay --verify`'s checks accept.
+#[test]
+fn an_undone_rating_is_journalled_and_read_back() {
+    use drivepref::session::{Header, JournalWriter, read_journal, replay};
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("undo-rating-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("s.jsonl");
+    let _ = std::fs::remove_file(&path);
+    let cfg = drivepref::config::Config {
+        oracle: drivepref::config::OracleSection {
+            seed: 7,
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+    .validate("defaults", "")
+    .expect("config");
+    let header = Header::new("run", &cfg, 2, &[]);
+    let writer = JournalWriter::create(&path, &header).expect("journal");
+    let task = EngineTask::new(
+        Elicitation::new(cfg.engine.clone()),
+        Box::new(writer),
+        2,
+        builtin_scenarios(),
+        None,
+    );
+    let app = App::new(2, PlotStyle::Ascii, false, None);
+    let mut h = Harness { app, task };
+    h.send(vec![Request::Start]);
+    h.key(KeyCode::Char('a'));
+    h.key(KeyCode::Char('b'));
+    assert_eq!(h.app.screen, Screen::Likert(0));
+    h.key(KeyCode::Char('5'));
+    h.key(KeyCode::Char('6'));
+    h.key(KeyCode::Char('u'));
+    assert_eq!(h.app.screen, Screen::Likert(1));
+    h.key(KeyCode::Char('2'));
+    let journal = read_journal(&path).expect("reads back");
+    let rebuilt = replay::rebuild("s.jsonl", &journal).expect("rebuilds");
+    let ratings: Vec<u8> = rebuilt.likert.iter().map(|r| r.rating).collect();
+    assert_eq!(ratings, [5, 2]);
+    let text = std::fs::read_to_string(&path).expect("journal");
+    assert_eq!(
+        text.matches(r#""type":"likert_undo","item":2"#).count(),
+        1,
+        "{text}"
+    );
+    let (mismatches, _) = replay::verify("s.jsonl", &journal).expect("verifies");
+    assert!(mismatches.is_empty(), "{mismatches:?}");
+}

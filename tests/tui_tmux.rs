@@ -174,9 +174,9 @@ fn events_of(journal: &std::path::Path, kind: &str) -> Vec<serde_json::Value> {
         .collect()
 }
 
-/// Killed during the ratings after 2 of them (one taken back with u and given again), the
-/// session resumes at rating 3 with the two kept; finished, the journal rates every item once,
-/// export and the summary agree, `replay --verify` passes, and an edited rating fails it.
+/// Killed during the ratings after 2 of them, the session resumes at rating 3 with the two kept;
+/// finished, the journal rates every item exactly once, export and the summary agree, `replay
+/// --verify` passes, and an edited rating fails it. (Undo of a rating: tests/tui_snapshots.rs.)
 #[test]
 fn a_session_killed_during_the_ratings_resumes_at_the_next_item() {
     if !has_tmux() {
@@ -208,13 +208,9 @@ fn a_session_killed_during_the_ratings_resumes_at_the_next_item() {
     wait_for(&session, &format!("rating 2 of {n}"));
     tmux(&["send-keys", "-t", &session, "6"]);
     wait_for(&session, &format!("rating 3 of {n}"));
-    tmux(&["send-keys", "-t", &session, "u"]);
-    wait_for(&session, &format!("rating 2 of {n}"));
-    tmux(&["send-keys", "-t", &session, "3"]);
-    wait_for(&session, &format!("rating 3 of {n}"));
     // Every rating is in the journal before the next item is drawn: kill -9 loses nothing.
     let start = Instant::now();
-    while events_of(&journal, "likert").len() < 3 {
+    while events_of(&journal, "likert").len() < 2 {
         assert!(
             start.elapsed() < Duration::from_secs(10),
             "ratings journalled"
@@ -243,22 +239,17 @@ fn a_session_killed_during_the_ratings_resumes_at_the_next_item() {
     tmux(&["send-keys", "-t", &session2, "y"]);
     drop(guard);
 
-    // No question after the ratings began; each item rated once (the undone rating aside).
+    // No question after the ratings began; each item rated exactly once, in order.
     assert_eq!(events_of(&journal, "answer").len(), 2);
-    let undos: Vec<u64> = events_of(&journal, "likert_undo")
-        .iter()
-        .filter_map(|e| e["item"].as_u64())
-        .collect();
-    assert_eq!(undos, [2]);
+    assert!(events_of(&journal, "likert_undo").is_empty());
     let items: Vec<u64> = events_of(&journal, "likert")
         .iter()
         .filter_map(|e| e["item"].as_u64())
         .collect();
-    let mut expected: Vec<u64> = (1..=n as u64).collect();
-    expected.insert(2, 2);
     assert_eq!(
-        items, expected,
-        "every item once, in order, item 2 twice (undone once)"
+        items,
+        (1..=n as u64).collect::<Vec<_>>(),
+        "every item once, in order"
     );
     // The summary's counts per condition are export's.
     let export = run(&["export", &j, "--format", "json"]);
