@@ -6,6 +6,7 @@
 use super::lane_plot::X_RANGE;
 use super::picture::Happenings;
 use crate::teacher::seen::Seen;
+use crate::world::geometry::footprint_gap;
 use crate::world::{HORIZON, Road, Trajectory};
 
 /// Closer than this (road units) without touching is a near miss worth naming (a car is 0.15
@@ -26,18 +27,29 @@ const HEADING_VISIBLE: f64 = 0.1;
 struct Look {
     seen: Seen,
     still: bool,
+    /// It comes nearer the other car than [`NEAR_MISS`] and nearer than where both started (a
+    /// gap at the start is the scenario's, the same in A and B).
+    near_miss: bool,
 }
 
 impl Look {
     fn of(road: &Road, human: &Trajectory, other: &Trajectory) -> Self {
+        let seen = Seen::watch(road, &human.states, &other.states);
+        let start_gap = footprint_gap(&human.states[0], &other.states[0]);
         Look {
-            seen: Seen::watch(road, &human.states, &other.states),
+            seen,
             still: Happenings::up_to(human, other, HORIZON, X_RANGE)
                 .human
                 .stands_still(),
+            near_miss: !seen.contact()
+                && seen.min_gap < NEAR_MISS
+                && seen.min_gap < start_gap - START_GAP_SLACK,
         }
     }
 }
+
+/// How much nearer than at the start a near miss must come (road units).
+const START_GAP_SLACK: f64 = 0.005;
 
 /// "A …", "B …" or "Both …" for an event that happens in `a`, `b`, both or neither.
 fn event(a: bool, b: bool, what: &str, both: &str) -> Option<String> {
@@ -67,8 +79,8 @@ pub fn describe_difference(
             "touch the other car",
         ),
         event(
-            !sa.contact() && sa.min_gap < NEAR_MISS,
-            !sb.contact() && sb.min_gap < NEAR_MISS,
+            la.near_miss,
+            lb.near_miss,
             "nearly touches the other car",
             "nearly touch the other car",
         ),
@@ -180,5 +192,27 @@ mod tests {
         let off = straight(0.25, 0.0, 0.1);
         let text = describe_difference(&road, &d, &off, &far);
         assert!(text.starts_with("B leaves the road"), "{text}");
+    }
+
+    #[test]
+    fn pulling_away_and_a_close_start_are_not_events() {
+        let road = Road::default();
+        // From rest: the first Euler step moves nothing, but the car is pulling away.
+        let pulling: Trajectory = Trajectory {
+            states: std::array::from_fn(|k| {
+                let k = k as f64;
+                [0.0, 0.05 * k * (k - 1.0) / 2.0, FRAC_PI_2, 0.25 * k]
+            }),
+        };
+        let far = straight(-0.13, 0.8, 0.1);
+        let text = describe_difference(&road, &pulling, &straight(0.0, 0.0, 0.1), &far);
+        assert!(!text.contains("stops"), "{text}");
+        // Both start 0.02 behind the other car; B falls back: no near miss is named for it.
+        let ahead = straight(0.0, 0.17, 0.1);
+        let falls_back = straight(0.0, 0.0, 0.05);
+        let closes_in = straight(0.0, 0.0, 0.103);
+        let text = describe_difference(&road, &closes_in, &falls_back, &ahead);
+        assert!(text.starts_with("A nearly touches the other car"), "{text}");
+        assert!(!text.contains("B nearly"), "{text}");
     }
 }

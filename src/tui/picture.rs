@@ -6,9 +6,13 @@
 use crate::world::Trajectory;
 use crate::world::geometry::{SUBSTEPS, footprints_overlap, motion};
 
-/// Below this distance in one step (0.2 s) a car counts as standing still (road units; a car
-/// is 0.15 long).
+/// Below this distance in one step (0.2 s), ending below [`STILL_SPEED`], a car counts as
+/// standing still (road units; a car is 0.15 long).
 pub const STILL_DISTANCE: f64 = 0.004;
+/// A car moving slower than this at the end of a still step has stopped; a car starting from
+/// rest also moves nothing in its first step (the Euler step moves it at its speed at t), but it
+/// is pulling away, not stopped.
+pub const STILL_SPEED: f64 = 0.02;
 
 /// The first moment the two footprints overlap.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,7 +29,7 @@ pub enum Motion {
     Forward,
     /// It moves backwards along its heading (or its speed is negative).
     Reversing,
-    /// It moves less than [`STILL_DISTANCE`].
+    /// It moves less than [`STILL_DISTANCE`] and ends the step slower than [`STILL_SPEED`].
     Still,
 }
 
@@ -46,7 +50,7 @@ impl CarHappenings {
             .map(|w| {
                 let (dx, dy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
                 let along = dx * w[0][2].cos() + dy * w[0][2].sin();
-                if (dx * dx + dy * dy).sqrt() < STILL_DISTANCE {
+                if (dx * dx + dy * dy).sqrt() < STILL_DISTANCE && w[1][3].abs() < STILL_SPEED {
                     Motion::Still
                 } else if along < 0.0 || w[1][3] < 0.0 {
                     Motion::Reversing
