@@ -45,6 +45,8 @@ pub struct ReplayView {
     pub ratings: Vec<ReplayRating>,
     /// Index into the queries, then the ratings.
     pub current: usize,
+    /// Seconds per step of the session's world (`world.dt`).
+    pub step_seconds: f64,
     pub title: String,
 }
 
@@ -128,6 +130,7 @@ impl ReplayView {
             steps,
             ratings,
             current: 0,
+            step_seconds: world.dynamics.dt,
             title,
         }
     }
@@ -157,6 +160,7 @@ impl ReplayView {
     }
 
     fn pane<'a>(
+        &self,
         title: &'a str,
         human: &'a Trajectory,
         other: &'a Trajectory,
@@ -171,7 +175,7 @@ impl ReplayView {
             playing: false,
             braille: false,
             color: super::color_enabled(),
-            step_seconds: crate::world::car::Dynamics::default().dt,
+            step_seconds: self.step_seconds,
         }
     }
 
@@ -200,7 +204,7 @@ impl ReplayView {
             } else {
                 name.to_string()
             };
-            Self::pane(&chosen, human, &s.other, range).draw(frame, pane);
+            self.pane(&chosen, human, &s.other, range).draw(frame, pane);
         }
         let b = block("posterior after");
         let inner = b.inner(side);
@@ -244,7 +248,8 @@ impl ReplayView {
         let [plot, side] = likert_layout(body);
         let items: Vec<LikertItem> = self.ratings.iter().map(|r| r.item.clone()).collect();
         let range = super::view::scenario_range(&items, &r.item.scenario.name);
-        Self::pane("how the car drove", &r.item.human, &r.item.other, range).draw(frame, plot);
+        self.pane("how the car drove", &r.item.human, &r.item.other, range)
+            .draw(frame, plot);
         let b = block("rated");
         let inner = b.inner(side);
         frame.render_widget(b, side);
