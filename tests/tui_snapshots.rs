@@ -506,3 +506,30 @@ fn an_undone_rating_is_journalled_and_read_back() {
     let (mismatches, _) = replay::verify("s.jsonl", &journal).expect("verifies");
     assert!(mismatches.is_empty(), "{mismatches:?}");
 }
+
+/// A resumed Likert phase opens at the first unrated item; with every item rated (a session
+/// stopped just before its summary) it shows the summary and records the end.
+#[test]
+fn a_resumed_likert_phase_opens_where_it_stopped() {
+    use drivepref::tui::worker::LikertStart;
+    let mut h = Harness::new(2);
+    h.key(KeyCode::Char('a'));
+    h.key(KeyCode::Char('b'));
+    let items = h.app.likert.clone();
+    let n = items.len();
+    let start = |given: Vec<u8>| {
+        Reply::Likert(Box::new(LikertStart {
+            items: items.clone(),
+            given,
+            dropped: Vec::new(),
+        }))
+    };
+    let mut app = App::new(2, PlotStyle::Ascii, false, None);
+    assert!(app.update(Message::Engine(start(vec![5, 6]))).is_empty());
+    assert_eq!(app.screen, Screen::Likert(2));
+    assert_eq!(app.ratings[..3], [Some(5), Some(6), None]);
+    let mut app = App::new(2, PlotStyle::Ascii, false, None);
+    let more = app.update(Message::Engine(start(vec![4; n])));
+    assert_eq!(more, [Request::Finish]);
+    assert_eq!(app.screen, Screen::Summary);
+}

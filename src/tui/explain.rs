@@ -157,15 +157,8 @@ pub fn describe_difference(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::tui::picture::tests::straight;
     use std::f64::consts::FRAC_PI_2;
-
-    fn straight(x: f64, y0: f64, per_step: f64) -> Trajectory {
-        Trajectory {
-            states: std::array::from_fn(|k| {
-                [x, y0 + per_step * k as f64, FRAC_PI_2, per_step / 0.2]
-            }),
-        }
-    }
 
     #[test]
     fn contact_is_named_first_and_invisible_differences_never() {

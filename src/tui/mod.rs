@@ -71,7 +71,11 @@ fn event_loop(
             if matches!(reply, Reply::Query(_) | Reply::Likert(_)) {
                 shown_at = Instant::now();
             }
-            app.update(Message::Engine(reply));
+            // A reply can ask for more (a resumed session whose ratings are all given records
+            // its end).
+            for r in app.update(Message::Engine(reply)) {
+                send(r)?;
+            }
             dirty = true;
         }
         if dirty {

@@ -127,11 +127,13 @@ impl Happenings {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
-    fn straight(x: f64, y0: f64, per_step: f64) -> Trajectory {
+    /// A car driving straight up the road from (x, y0), `per_step` road units per step (its
+    /// speed state consistent with dt = 0.2).
+    pub(crate) fn straight(x: f64, y0: f64, per_step: f64) -> Trajectory {
         Trajectory {
             states: std::array::from_fn(|k| {
                 [x, y0 + per_step * k as f64, FRAC_PI_2, per_step / 0.2]
