@@ -356,3 +356,73 @@ fn torn_lines_and_an_unterminated_header_lose_nothing() {
     let resumed = std::fs::read_to_string(&hp).expect("journal");
     assert!(resumed.starts_with(&format!("{header}\n{{")), "{resumed}");
 }
+
+/// A format-2 journal (no `item`, no recorded scenarios) whose old resume began the ratings
+/// again, or went back to the questions after `f`, still reads, verifies and exports: the
+/// abandoned ratings are void. A recorded scenario out of range is refused like a file's.
+#[test]
+fn older_journals_read_and_recorded_scenarios_are_checked() {
+    let dir = temp_dir("hostile-format2");
+    let (j, _) = journals(&dir);
+    let text = std::fs::read_to_string(&j).expect("journal");
+    let old: Vec<String> = text
+        .lines()
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).expect("json");
+            if let Some(o) = v.as_object_mut() {
+                o.remove("item");
+                o.remove("scenarios");
+                if o.get("type").and_then(|t| t.as_str()) == Some("header") {
+                    o.insert("format".into(), 2.into());
+                }
+            }
+            v.to_string()
+        })
+        .collect();
+    let phase = old
+        .iter()
+        .position(|l| l.contains(r#""type":"phase""#))
+        .expect("phase");
+    // The old resume's restart: the phase and two ratings, then the phase again and all of them.
+    let mut restarted: Vec<String> = old[..phase + 3].to_vec();
+    restarted.extend(old[phase..].iter().cloned());
+    let path = dir.join("restarted.jsonl");
+    std::fs::write(&path, restarted.join("\n") + "\n").expect("write");
+    let p = path.to_str().expect("utf-8");
+    let verify = run(&["replay", "--verify", p]);
+    assert!(
+        verify.status.success(),
+        "{}{}",
+        stdout(&verify),
+        stderr(&verify)
+    );
+    let export = run(&["export", p, "--format", "json"]);
+    let e: serde_json::Value = serde_json::from_str(&stdout(&export)).expect("json");
+    let counted: u64 = e["likert"]
+        .as_array()
+        .expect("likert")
+        .iter()
+        .filter_map(|c| c["ratings"].as_u64())
+        .sum();
+    let rated = old
+        .iter()
+        .filter(|l| l.contains(r#""type":"likert""#))
+        .count();
+    assert_eq!(
+        counted as usize, rated,
+        "the restarted phase's ratings only"
+    );
+
+    // A recorded scenario with an absurd speed: refused, never planned.
+    let path = edited(&dir, "s.jsonl", &text, |l| {
+        let i = index_of(l, "phase", 0);
+        let mut v: serde_json::Value = serde_json::from_str(&l[i]).expect("json");
+        v["scenarios"][0]["scenario"]["human_start"][3] = 1e300.into();
+        l[i] = v.to_string();
+    });
+    let (code, _) = run_within(&["replay", "--verify", &path]).expect("finishes");
+    assert_eq!(code, Some(1));
+    let out = run(&["replay", "--verify", &path]);
+    assert!(stdout(&out).contains("human.speed"), "{}", stdout(&out));
+    refused(&["export", &path], 2, "human.speed");
+}

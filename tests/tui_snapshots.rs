@@ -172,6 +172,23 @@ fn likert_and_summary_screens() {
         h.key(KeyCode::Char(rating));
     }
     assert_eq!(h.app.screen, Screen::Summary);
+    // The last rating can be taken back from the summary, and given again.
+    h.key(KeyCode::Char('u'));
+    assert_eq!(h.app.screen, Screen::Likert(n - 1));
+    assert_eq!(h.app.ratings[n - 1], None);
+    let last = match h.app.likert[n - 1].condition {
+        drivepref::likert::Condition::Learned => '7',
+        drivepref::likert::Condition::Slight => '5',
+        drivepref::likert::Condition::Large => {
+            if (n - 1).is_multiple_of(2) {
+                '2'
+            } else {
+                '3'
+            }
+        }
+    };
+    h.key(KeyCode::Char(last));
+    assert_eq!(h.app.screen, Screen::Summary);
     let s = h.screen(80, 24);
     assert!(s.contains(&format!("F(2, {})", n - 3)), "{s}");
     for (w, ht) in [(80, 24), (120, 40)] {
@@ -528,8 +545,44 @@ fn a_resumed_likert_phase_opens_where_it_stopped() {
     assert!(app.update(Message::Engine(start(vec![5, 6]))).is_empty());
     assert_eq!(app.screen, Screen::Likert(2));
     assert_eq!(app.ratings[..3], [Some(5), Some(6), None]);
+    // All rated: the summary, the end recorded on quitting (u could still take one back).
     let mut app = App::new(2, PlotStyle::Ascii, false, None);
-    let more = app.update(Message::Engine(start(vec![4; n])));
-    assert_eq!(more, [Request::Finish]);
+    assert!(app.update(Message::Engine(start(vec![4; n]))).is_empty());
     assert_eq!(app.screen, Screen::Summary);
+    let quit = KeyEvent {
+        code: KeyCode::Char('c'),
+        modifiers: KeyModifiers::CONTROL,
+        kind: KeyEventKind::Press,
+        state: KeyEventState::NONE,
+    };
+    assert_eq!(app.update(Message::Key(quit)), [Request::Finish]);
+    assert!(app.quit && app.finished);
+}
+
+/// With no query on screen (preparing, or after a failure) an answer key does nothing, and the
+/// engine refuses an answer it has no query for: the journal never holds an answer without it.
+#[test]
+fn no_answer_without_a_query() {
+    let mut app = App::new(20, PlotStyle::Ascii, false, None);
+    app.thinking = false;
+    let a = KeyEvent {
+        code: KeyCode::Char('a'),
+        modifiers: KeyModifiers::NONE,
+        kind: KeyEventKind::Press,
+        state: KeyEventState::NONE,
+    };
+    assert!(app.update(Message::Key(a)).is_empty());
+    let mut task = EngineTask::new(
+        Elicitation::new(EngineConfig::default()),
+        Box::new(NullLog),
+        20,
+        builtin_scenarios(),
+        None,
+    );
+    let reply = task.handle(Request::Answer {
+        answer: Answer::A,
+        response_ms: 0.0,
+    });
+    assert!(matches!(reply, Reply::Failed(_)), "{reply:?}");
+    assert_eq!(task.engine.answers(), 0);
 }

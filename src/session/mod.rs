@@ -16,7 +16,9 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// 2: the header's config names the world (`world.model`) and the planner
 /// (`synthesis.robust_starts`); vectors have one entry per feature of the world. A format-1
 /// journal is read as the paper's world with single-start planning.
-pub const FORMAT_VERSION: u32 = 2;
+/// 3: a `likert` event names its `item`, a rating can be taken back (`likert_undo`), and the
+/// `likert` phase event records its `scenarios`. Formats 1 and 2 are read as before.
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

@@ -74,6 +74,12 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
         let err = |m: String| InputError::new(source, m).at_line(*line);
         match ev {
             Event::Query(q) => {
+                if r.likert_begun && r.likert_scenarios.is_none() {
+                    // A format-2 journal: its resume could go back to the questions after `f`
+                    // and begin the ratings again; the ratings of the abandoned phase are void.
+                    r.likert_begun = false;
+                    r.likert.clear();
+                }
                 if q.index != r.history.len() + 1 {
                     return Err(err(format!(
                         "query {} shown after {} answers",
@@ -142,6 +148,17 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                 r.likert.pop();
             }
             Event::Phase { phase, scenarios } => {
+                if let Some(recorded) = scenarios {
+                    for sc in recorded {
+                        crate::world::scenario_file::check_scenario(sc).map_err(|m| {
+                            err(format!("the Likert phase's scenario `{}`: {m}", sc.name))
+                        })?;
+                    }
+                }
+                if phase == "likert" && r.likert_begun && r.likert_scenarios.is_none() {
+                    // A format-2 journal's resume began the ratings again from the first item.
+                    r.likert.clear();
+                }
                 if phase == "likert" && !r.likert_begun {
                     r.likert_begun = true;
                     r.likert_scenarios = scenarios.clone();
@@ -188,14 +205,23 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
     let mut rated = 0usize;
     for (line, ev) in &journal.events {
         let at = |m: String| format!("{source}:{line}: {m}");
-        if likert.is_some()
-            && matches!(
-                ev,
-                Event::Query(_) | Event::Answer { .. } | Event::Undo { .. }
-            )
-        {
-            mismatches.push(at("a query or answer after the Likert phase began".into()));
-            break;
+        let asked = matches!(
+            ev,
+            Event::Query(_) | Event::Answer { .. } | Event::Undo { .. }
+        );
+        match &likert {
+            // A format-2 journal (no recorded scenarios) may go back to the questions after the
+            // ratings began (its resume after `f` did); the abandoned ratings are void, as in
+            // `rebuild`.
+            Some(None) if asked => {
+                likert = None;
+                rated = 0;
+            }
+            Some(Some(_)) if asked => {
+                mismatches.push(at("a query or answer after the Likert phase began".into()));
+                break;
+            }
+            _ => {}
         }
         match ev {
             Event::Query(rec) => {
@@ -248,6 +274,13 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
                 if engine.undo().is_none() {
                     mismatches.push(at(format!("undo {index}: nothing to undo")));
                 }
+            }
+            // A format-2 journal's resume began its ratings again from the first item.
+            Event::Phase {
+                phase,
+                scenarios: None,
+            } if phase == "likert" && likert.is_some() => {
+                rated = 0;
             }
             Event::Phase { phase, scenarios } if phase == "likert" && likert.is_none() => {
                 likert = Some(scenarios.as_ref().map(|sc| {

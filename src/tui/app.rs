@@ -67,6 +67,8 @@ pub struct App {
     pub status: String,
     /// Suggest stopping once the next answer is expected to teach fewer bits than this.
     pub stop_below_bits: f64,
+    /// The end of the session is recorded (on quitting from the summary).
+    pub finished: bool,
     /// The terminal is smaller than the screens need: the too-small message is up, nothing else
     /// is visible, and every key but quit is ignored.
     pub too_small: bool,
@@ -113,6 +115,7 @@ impl App {
             status: String::new(),
             stop_below_bits: crate::config::TuiSection::default().stop_below_bits,
             too_small: false,
+            finished: false,
             quit: false,
         }
     }
@@ -199,10 +202,10 @@ impl App {
                 match self.ratings.iter().position(Option::is_none) {
                     Some(i) => self.screen = Screen::Likert(i),
                     None => {
-                        // Every item is rated (a session stopped just before its summary).
+                        // Every item is rated (a session stopped at its summary): the end is
+                        // recorded on quitting.
                         self.summary = Some(self.summarize());
                         self.screen = Screen::Summary;
-                        return vec![Request::Finish];
                     }
                 }
             }
@@ -222,13 +225,12 @@ impl App {
     fn on_key(&mut self, key: KeyEvent) -> Vec<Request> {
         if key.modifiers.contains(KeyModifiers::CONTROL) && key.code == KeyCode::Char('c') {
             // Ctrl-C quits at once: every answer is already in the journal.
-            self.quit = true;
-            return Vec::new();
+            return self.quit_now();
         }
         if self.too_small {
             // Only the too-small message is on screen: a key must not answer a hidden question.
             if key.code == KeyCode::Char('q') {
-                self.quit = true;
+                return self.quit_now();
             }
             return Vec::new();
         }
@@ -244,7 +246,9 @@ impl App {
             }
             Overlay::ConfirmQuit => {
                 match key.code {
-                    KeyCode::Char('y') | KeyCode::Char('q') | KeyCode::Enter => self.quit = true,
+                    KeyCode::Char('y') | KeyCode::Char('q') | KeyCode::Enter => {
+                        return self.quit_now();
+                    }
                     KeyCode::Char('n') | KeyCode::Esc => self.overlay = Overlay::None,
                     _ => {}
                 }
@@ -300,12 +304,17 @@ impl App {
         match self.screen.clone() {
             Screen::Elicit => self.on_elicit_key(key.code),
             Screen::Likert(i) => self.on_likert_key(i, key.code),
+            // The last rating can still be taken back from the summary.
+            Screen::Summary if key.code == KeyCode::Char('u') => {
+                self.undo_rating(self.likert.len())
+            }
             Screen::Summary => Vec::new(),
         }
     }
 
     fn on_elicit_key(&mut self, code: KeyCode) -> Vec<Request> {
-        if self.thinking {
+        // No query on screen (still preparing, or the engine failed): nothing to answer.
+        if self.thinking || self.query.is_none() {
             return Vec::new();
         }
         let answer = match code {
@@ -362,7 +371,7 @@ impl App {
             *slot = Some(rating);
         }
         self.status.clear();
-        let mut out = vec![Request::Rate {
+        let out = vec![Request::Rate {
             index: i,
             rating,
             response_ms: 0.0,
@@ -370,16 +379,26 @@ impl App {
         if i + 1 < self.likert.len() {
             self.show_item(i + 1);
         } else {
+            // The end is recorded on quitting, so that `u` can still take the last rating back.
             self.summary = Some(self.summarize());
             self.screen = Screen::Summary;
-            out.push(Request::Finish);
         }
         out
     }
 
+    /// Quit; from the summary, record the end of the session first.
+    fn quit_now(&mut self) -> Vec<Request> {
+        self.quit = true;
+        if self.screen == Screen::Summary && !self.finished {
+            self.finished = true;
+            return vec![Request::Finish];
+        }
+        Vec::new()
+    }
+
     /// `u` on item `i`: take back the rating of item `i − 1` and show it again.
     fn undo_rating(&mut self, i: usize) -> Vec<Request> {
-        if i == 0 || self.ratings.get(i - 1).copied().flatten().is_none() {
+        if self.finished || i == 0 || self.ratings.get(i - 1).copied().flatten().is_none() {
             self.status = "no rating to undo".into();
             return Vec::new();
         }
@@ -456,7 +475,7 @@ impl App {
                 ("?", "help"),
                 ("q", "quit"),
             ],
-            Screen::Summary => vec![("?", "help"), ("q", "quit")],
+            Screen::Summary => vec![("u", "undo last rating"), ("?", "help"), ("q", "quit")],
         }
     }
 }

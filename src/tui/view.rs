@@ -414,6 +414,12 @@ fn draw_summary(app: &App, frame: &mut Frame, area: Rect) {
         )));
         lines.push(Line::raw(""));
     }
+    if !app.finished {
+        lines.push(Line::raw(
+            "u takes back the last rating; q ends the session.",
+        ));
+        lines.push(Line::raw(""));
+    }
     if let Some(p) = &app.session_path {
         lines.push(Line::raw(format!("Everything is saved in {p}.")));
         lines.push(Line::raw(format!(

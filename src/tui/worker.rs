@@ -199,7 +199,7 @@ impl EngineTask {
             Request::Answer {
                 answer,
                 response_ms,
-            } => {
+            } if self.engine.pending().is_some() => {
                 let index = self.engine.answers() + 1;
                 let probability = self
                     .engine
@@ -217,6 +217,9 @@ impl EngineTask {
                 })
                 .and_then(|_| self.next(probability.map(|p| (answer, p))))
             }
+            // An answer with no query shown (the Likert phase, or a failed start) is refused:
+            // the journal must never hold an answer without its query.
+            Request::Answer { .. } => Ok(Reply::Failed("no query to answer".into())),
             Request::Undo => {
                 let index = self.engine.answers();
                 if self.engine.undo().is_none() {

@@ -55,6 +55,60 @@ fn start_state(c: &CarStart) -> State<f64> {
     [c.x, c.y, c.heading_deg.to_radians(), c.speed]
 }
 
+/// The range of each start value a scenario may hold: inside the drawn pane (x ∈ [−0.3, 0.3]),
+/// and speeds the planner can work with (a speed of 1e300 never finished planning).
+pub const START_X: (f64, f64) = (-0.3, 0.3);
+pub const START_Y: (f64, f64) = (-2.0, 2.0);
+pub const HEADING_DEG: (f64, f64) = (-360.0, 360.0);
+pub const START_SPEED: (f64, f64) = (0.0, 3.0);
+
+fn within(v: f64, (lo, hi): (f64, f64)) -> bool {
+    v.is_finite() && v >= lo && v <= hi
+}
+
+/// Check a scenario that did not come from a file (the scenarios a journal's Likert phase
+/// records): the same ranges as a file's, and the control box. Else what is wrong.
+pub fn check_scenario(s: &NamedScenario) -> Result<(), String> {
+    let sc = &s.scenario;
+    for (car, st) in [("human", &sc.human_start), ("other", &sc.other_start)] {
+        let heading_deg = st[2].to_degrees();
+        for (key, v, range) in [
+            ("x", st[0], START_X),
+            ("y", st[1], START_Y),
+            ("heading_deg", heading_deg, HEADING_DEG),
+            ("speed", st[3], START_SPEED),
+        ] {
+            if !within(v, range) {
+                return Err(format!(
+                    "{car}.{key} must be a number in [{}, {}], got {v}",
+                    range.0, range.1
+                ));
+            }
+        }
+    }
+    controls_in_box(&sc.other_controls).map_err(|m| format!("other.controls {m}"))
+}
+
+/// Every control inside the control box (steer ∈ [−2, 2], accel ∈ [−1, 1]); else which is not.
+fn controls_in_box(controls: &[Control<f64>]) -> Result<(), String> {
+    let bounds = Bounds::default();
+    for (t, u) in controls.iter().enumerate() {
+        for c in 0..2 {
+            if !(u[c] >= bounds.control_lo[c] && u[c] <= bounds.control_hi[c]) {
+                return Err(format!(
+                    "step {}: {} {} outside [{}, {}]",
+                    t + 1,
+                    ["steer", "accel"][c],
+                    u[c],
+                    bounds.control_lo[c],
+                    bounds.control_hi[c]
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Parse one scenario file's text; `source` names it in errors.
 pub fn parse_scenario(source: &str, text: &str) -> Result<NamedScenario, InputError> {
     let file: ScenarioFile =
@@ -94,12 +148,12 @@ pub fn parse_scenario(source: &str, text: &str) -> Result<NamedScenario, InputEr
             // A range a person can see and the planner can work in: the drawn pane is
             // x ∈ [−0.3, 0.3]; a speed of 1e300 never finished planning.
             let (lo, hi) = match key {
-                "x" => (-0.3, 0.3),
-                "y" => (-2.0, 2.0),
-                "heading_deg" => (-360.0, 360.0),
-                _ => (0.0, 3.0),
+                "x" => START_X,
+                "y" => START_Y,
+                "heading_deg" => HEADING_DEG,
+                _ => START_SPEED,
             };
-            if !(v.is_finite() && v >= lo && v <= hi) {
+            if !within(v, (lo, hi)) {
                 return Err(err(
                     section,
                     key,
@@ -118,25 +172,7 @@ pub fn parse_scenario(source: &str, text: &str) -> Result<NamedScenario, InputEr
             ),
         ));
     }
-    let bounds = Bounds::default();
-    for (t, u) in file.other.controls.iter().enumerate() {
-        for c in 0..2 {
-            if !(u[c] >= bounds.control_lo[c] && u[c] <= bounds.control_hi[c]) {
-                return Err(err(
-                    "other",
-                    "controls",
-                    format!(
-                        "step {}: {} {} outside [{}, {}]",
-                        t + 1,
-                        ["steer", "accel"][c],
-                        u[c],
-                        bounds.control_lo[c],
-                        bounds.control_hi[c]
-                    ),
-                ));
-            }
-        }
-    }
+    controls_in_box(&file.other.controls).map_err(|m| err("other", "controls", m))?;
     let other_controls: [Control<f64>; HORIZON] = std::array::from_fn(|t| file.other.controls[t]);
     Ok(NamedScenario {
         name: file.name,
