@@ -275,7 +275,11 @@ fn bad_journal_files_are_refused_with_path_and_line() {
         ),
         (
             "future",
-            format!("{}\n", header.replacen("\"format\":2", "\"format\":99", 1)),
+            {
+                let current = format!("\"format\":{}", drivepref::session::FORMAT_VERSION);
+                assert!(header.contains(&current), "{header}");
+                format!("{}\n", header.replacen(&current, "\"format\":99", 1))
+            },
             Some(1),
             "newer",
         ),
