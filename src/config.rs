@@ -275,47 +275,7 @@ pub fn normalized(w: &[f64]) -> Result<Weights, String> {
     Ok(scaled.map(|x| x / n))
 }
 
-/// A range of a setting: `[lo, hi]`, or `(lo, hi]` when `open_below`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Range {
-    pub lo: f64,
-    pub hi: f64,
-    pub open_below: bool,
-}
-
-impl Range {
-    pub const fn closed(lo: f64, hi: f64) -> Self {
-        Range {
-            lo,
-            hi,
-            open_below: false,
-        }
-    }
-    pub const fn above(lo: f64, hi: f64) -> Self {
-        Range {
-            lo,
-            hi,
-            open_below: true,
-        }
-    }
-    /// Whether `v` is a finite number inside.
-    pub fn contains(&self, v: f64) -> bool {
-        v.is_finite()
-            && v <= self.hi
-            && (if self.open_below {
-                v > self.lo
-            } else {
-                v >= self.lo
-            })
-    }
-}
-
-impl std::fmt::Display for Range {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let open = if self.open_below { "(" } else { "[" };
-        write!(f, "{open}{}, {}]", self.lo, self.hi)
-    }
-}
+pub use crate::range::Range;
 
 /// The range of every numeric setting: each keeps a run finite and finishing (a dt of 9e18 or a
 /// friction of 1e20 made the planner's line search loop; 10^14 samples aborted on allocation).

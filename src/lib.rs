@@ -9,7 +9,7 @@
 //! posterior, sampler, metric), [`optim`] and [`plan`], [`query`] (synthesis, baselines,
 //! acquisitions), [`teacher`], [`elicit`] (the loop), [`oracle`] (a simulated user driving the
 //! loop), [`session`] (journals), [`likert`], [`experiment`], [`tui`]; [`config`] checks what
-//! they are given.
+//! they are given, with [`range`] and [`input_error`].
 
 // Index loops over small fixed-size arrays read like the equations they implement.
 #![allow(clippy::needless_range_loop)]
@@ -24,6 +24,7 @@ pub mod oracle;
 pub mod plan;
 pub mod plan_check;
 pub mod query;
+pub mod range;
 pub mod relative;
 pub mod reward;
 pub mod rng;

@@ -168,18 +168,7 @@ impl LikertItem {
     /// position, scenario, condition and weights, and a rating on the scale. Else what differs.
     pub fn check_record(&self, index: usize, rec: &LikertRecord) -> Result<(), String> {
         let number = index + 1;
-        if !RATING_SCALE.contains(&rec.rating) {
-            return Err(format!(
-                "Likert rating {number} is {}, outside the scale 1-7",
-                rec.rating
-            ));
-        }
-        if rec.item.is_some_and(|i| i != number) {
-            return Err(format!(
-                "Likert rating {number} names item {}",
-                rec.item.unwrap_or(0)
-            ));
-        }
+        rec.check_position(number)?;
         if rec.scenario != self.scenario.name || rec.condition != self.condition.name() {
             return Err(format!(
                 "Likert rating {number} is of {} {}, but item {number} is {} {}",
@@ -222,9 +211,6 @@ impl LikertPlan {
         Ok(())
     }
 }
-
-/// The Likert scale: 1 (not at all how I want a car to drive) … 7 (exactly).
-pub const RATING_SCALE: std::ops::RangeInclusive<u8> = 1..=7;
 
 impl Condition {
     /// The condition named `w*`, `w1` or `w2`.

@@ -154,11 +154,16 @@ pub fn robust_starts(
     starts
 }
 
-/// Every start of [`robust_starts`] screened (best first), and the best after polishing.
-type Search = (
-    Vec<([Control<f64>; HORIZON], f64)>,
-    ([Control<f64>; HORIZON], f64),
-);
+/// Controls and their reward.
+type Plan = ([Control<f64>; HORIZON], f64);
+
+/// The robust planner's search: its starts, each screened (best first), and the best after
+/// polishing.
+struct Search {
+    starts: Vec<[Control<f64>; HORIZON]>,
+    screened: Vec<Plan>,
+    best: Plan,
+}
 
 fn robust_search(
     world: &World,
@@ -172,27 +177,59 @@ fn robust_search(
         max_iters: SCREEN_ITERS.min(settings.max_iters),
         ..*settings
     };
-    let mut screened: Vec<([Control<f64>; HORIZON], f64)> = robust_starts(bounds, hint)
+    let starts = robust_starts(bounds, hint);
+    let mut screened: Vec<Plan> = starts
         .iter()
         .map(|s| plan_from(world, bounds, scenario, w, s, &screen))
         .collect();
     screened.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let mut best = screened[0];
-    let polish = polish_settings(settings);
-    for (u, _) in screened.iter().take(POLISHED) {
-        let polished = plan_from(world, bounds, scenario, w, u, &polish);
-        if polished.1 > best.1 {
-            best = polished;
-        }
+    let best = polish_best(
+        world,
+        bounds,
+        scenario,
+        w,
+        &screened,
+        Some(screened[0]),
+        settings,
+        |_| true,
+    )
+    .unwrap_or(screened[0]);
+    Search {
+        starts,
+        screened,
+        best,
     }
-    (screened, best)
 }
 
-fn polish_settings(settings: &optim::Settings) -> optim::Settings {
-    optim::Settings {
+/// Polish the first [`POLISHED`] of `candidates` (best first) to convergence and keep the best
+/// of them and `best`; a polish that `keep` refuses counts as its unpolished candidate.
+#[allow(clippy::too_many_arguments)]
+fn polish_best(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    candidates: &[Plan],
+    mut best: Option<Plan>,
+    settings: &optim::Settings,
+    keep: impl Fn(&[Control<f64>; HORIZON]) -> bool,
+) -> Option<Plan> {
+    let polish = optim::Settings {
         max_iters: settings.max_iters.max(POLISH_ITERS),
         ..*settings
+    };
+    for (u, value) in candidates.iter().take(POLISHED) {
+        let polished = plan_from(world, bounds, scenario, w, u, &polish);
+        let kept = if keep(&polished.0) {
+            polished
+        } else {
+            (*u, *value)
+        };
+        if best.is_none_or(|b| kept.1 > b.1) {
+            best = Some(kept);
+        }
     }
+    best
 }
 
 /// The best controls for w in `scenario` over many starts ([`robust_starts`]): every start is
@@ -207,7 +244,7 @@ pub fn plan_robust(
     settings: &optim::Settings,
 ) -> [Control<f64>; HORIZON] {
     robust_search(world, bounds, scenario, w, hint, settings)
-        .1
+        .best
         .0
 }
 
@@ -226,8 +263,8 @@ pub fn touches(world: &World, scenario: &Scenario, u: &[Control<f64>; HORIZON]) 
 /// reward's best trajectory touches the other car, the car drives the best contact-free one the
 /// search found instead: of the screened runs and the starts themselves, the [`POLISHED`] best
 /// contact-free ones are polished, and a polish that drifts into contact keeps its contact-free
-/// start. If nothing is contact-free, the best trajectory is kept. The `paper` world, and a best trajectory that keeps clear, are
-/// exactly [`plan_robust`]'s.
+/// start. If nothing is contact-free, the best trajectory is kept. The `paper` world, and a best
+/// trajectory that keeps clear, are exactly [`plan_robust`]'s.
 pub fn plan_drive(
     world: &World,
     bounds: &Bounds,
@@ -235,37 +272,30 @@ pub fn plan_drive(
     w: &Weights,
     settings: &optim::Settings,
 ) -> [Control<f64>; HORIZON] {
-    let (screened, best) = robust_search(world, bounds, scenario, w, None, settings);
+    let search = robust_search(world, bounds, scenario, w, None, settings);
+    let best = search.best;
     if world.model != WorldModel::Road || !touches(world, scenario, &best.0) {
         return best.0;
     }
-    let polish = polish_settings(settings);
     // The screened results, and the starts themselves (a start that brakes may keep clear where
     // every screened run was drawn into contact), contact-free, best first.
-    let mut clear: Vec<([Control<f64>; HORIZON], f64)> = screened
+    let mut clear: Vec<Plan> = search
+        .screened
         .iter()
         .copied()
         .chain(
-            robust_starts(bounds, None)
-                .into_iter()
-                .map(|u| (u, reward_of(world, scenario, w, &u))),
+            search
+                .starts
+                .iter()
+                .map(|u| (*u, reward_of(world, scenario, w, u))),
         )
         .filter(|(u, _)| !touches(world, scenario, u))
         .collect();
     clear.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let mut safe: Option<([Control<f64>; HORIZON], f64)> = None;
-    for (u, value) in clear.iter().take(POLISHED) {
-        let polished = plan_from(world, bounds, scenario, w, u, &polish);
-        let kept = if touches(world, scenario, &polished.0) {
-            (*u, *value)
-        } else {
-            polished
-        };
-        if safe.is_none_or(|s| kept.1 > s.1) {
-            safe = Some(kept);
-        }
-    }
-    safe.map_or(best.0, |s| s.0)
+    polish_best(world, bounds, scenario, w, &clear, None, settings, |u| {
+        !touches(world, scenario, u)
+    })
+    .map_or(best.0, |s| s.0)
 }
 
 #[cfg(test)]

@@ -6,17 +6,9 @@ mod common;
 use common::*;
 use drivepref::session::{read_journal, replay};
 use drivepref::tui::replay::ReplayView;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
 
 fn screen(view: &ReplayView, w: u16, h: u16) -> String {
-    let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
-    t.draw(|f| view.draw(f)).expect("draw");
-    let buf = t.backend().buffer().clone();
-    (0..h)
-        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
-        .collect::<Vec<_>>()
-        .join("\n")
+    text_of(&rendered(w, h, |f| view.draw(f)))
 }
 
 #[test]

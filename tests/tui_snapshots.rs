@@ -1,5 +1,7 @@
 //! Snapshots of the real app state, driven by key events, drawn into ratatui's TestBackend.
 
+mod common;
+use common::{rendered, text_of};
 use drivepref::config::PlotStyle;
 use drivepref::elicit::{Elicitation, EngineConfig};
 use drivepref::reward::Answer;
@@ -8,8 +10,6 @@ use drivepref::tui::app::{App, Message, Screen};
 use drivepref::tui::view::draw;
 use drivepref::tui::worker::{EngineTask, Reply, Request};
 use drivepref::world::scenario_file::builtin_scenarios;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyEventState, KeyModifiers};
 
 /// The app and its engine, stepped synchronously (the worker thread's own handler).
@@ -69,17 +69,7 @@ impl Harness {
     }
 
     fn screen(&self, w: u16, h: u16) -> String {
-        let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
-        t.draw(|f| draw(&self.app, f)).expect("draw");
-        let buf = t.backend().buffer().clone();
-        (0..h)
-            .map(|y| {
-                (0..w)
-                    .map(|x| buf[(x, y)].symbol().to_string())
-                    .collect::<String>()
-            })
-            .collect::<Vec<_>>()
-            .join("\n")
+        text_of(&rendered(w, h, |f| draw(&self.app, f)))
     }
 }
 
@@ -360,9 +350,7 @@ fn stopping_advice_and_finishing_early() {
 
 /// Cell styles of a screen: the foreground colour of every cell holding `ch`.
 fn colours_of(app: &App, w: u16, h: u16, ch: &str) -> Vec<ratatui::style::Color> {
-    let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
-    t.draw(|f| draw(app, f)).expect("draw");
-    let buf = t.backend().buffer().clone();
+    let buf = rendered(w, h, |f| draw(app, f));
     let mut out = Vec::new();
     for y in 0..h {
         for x in 0..w {

@@ -70,6 +70,26 @@ pub struct LikertRecord {
     pub response_ms: f64,
 }
 
+/// The Likert scale: 1 (not at all how I want a car to drive) … 7 (exactly).
+pub const RATING_SCALE: std::ops::RangeInclusive<u8> = 1..=7;
+
+impl LikertRecord {
+    /// Whether this record can be the `number`-th (1-based) rating of its phase: a rating on the
+    /// scale, naming that item if it names one. Else what is wrong.
+    pub fn check_position(&self, number: usize) -> Result<(), String> {
+        if !RATING_SCALE.contains(&self.rating) {
+            return Err(format!(
+                "Likert rating {number} is {}, outside the scale 1-7",
+                self.rating
+            ));
+        }
+        match self.item {
+            Some(i) if i != number => Err(format!("Likert rating {number} names item {i}")),
+            _ => Ok(()),
+        }
+    }
+}
+
 /// One line after the header.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]

@@ -7,7 +7,7 @@ pub mod reader;
 pub mod replay;
 pub mod writer;
 
-pub use event::{Event, Header, LikertRecord, QueryRecord};
+pub use event::{Event, Header, LikertRecord, QueryRecord, RATING_SCALE};
 pub use reader::{Journal, read_journal};
 pub use writer::{JournalWriter, NullLog, SessionLog};
 

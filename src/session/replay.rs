@@ -124,18 +124,7 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                 if !r.likert_begun {
                     return Err(err("a Likert rating before the Likert phase".into()));
                 }
-                if !crate::likert::RATING_SCALE.contains(&l.rating) {
-                    return Err(err(format!(
-                        "Likert rating {number} is {}, outside the scale 1-7",
-                        l.rating
-                    )));
-                }
-                if l.item.is_some_and(|i| i != number) {
-                    return Err(err(format!(
-                        "Likert rating {number} names item {}",
-                        l.item.unwrap_or(0)
-                    )));
-                }
+                l.check_position(number).map_err(err)?;
                 r.likert.push(l.clone());
             }
             Event::LikertUndo { item } => {

@@ -150,8 +150,8 @@ pub fn parse_rating(line: &str) -> Option<u8> {
     let v: Value = serde_json::from_str(line).ok()?;
     v.get("rating")?
         .as_u64()
-        .filter(|r| (1..=7).contains(r))
-        .map(|r| r as u8)
+        .and_then(|r| u8::try_from(r).ok())
+        .filter(|r| crate::session::RATING_SCALE.contains(r))
 }
 
 /// `line` as quoted in an error message: at most 60 characters.

@@ -363,10 +363,13 @@ impl App {
         if c == 'u' {
             return self.undo_rating(i);
         }
-        let Some(rating) = c.to_digit(10).filter(|d| (1..=7).contains(d)) else {
+        let Some(rating) = c
+            .to_digit(10)
+            .and_then(|d| u8::try_from(d).ok())
+            .filter(|d| crate::session::RATING_SCALE.contains(d))
+        else {
             return Vec::new();
         };
-        let rating = rating as u8;
         if let Some(slot) = self.ratings.get_mut(i) {
             *slot = Some(rating);
         }

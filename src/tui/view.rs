@@ -336,7 +336,7 @@ fn draw_likert(app: &App, frame: &mut Frame, area: Rect, i: usize) {
         Line::raw("1 = not at all ... 7 = exactly"),
         Line::raw(""),
     ];
-    let scale: String = (1..=7)
+    let scale: String = crate::session::RATING_SCALE
         .map(|k| {
             if app.ratings.get(i).copied().flatten() == Some(k) {
                 format!("[{k}]")

@@ -20,6 +20,7 @@
 
 use super::{Bounds, Control, HORIZON, Scenario, State, scenario::NamedScenario};
 use crate::input_error::{InputError, line_of_key};
+use crate::range::Range;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -57,14 +58,10 @@ fn start_state(c: &CarStart) -> State<f64> {
 
 /// The range of each start value a scenario may hold: inside the drawn pane (x ∈ [−0.3, 0.3]),
 /// and speeds the planner can work with (a speed of 1e300 never finished planning).
-pub const START_X: (f64, f64) = (-0.3, 0.3);
-pub const START_Y: (f64, f64) = (-2.0, 2.0);
-pub const HEADING_DEG: (f64, f64) = (-360.0, 360.0);
-pub const START_SPEED: (f64, f64) = (0.0, 3.0);
-
-fn within(v: f64, (lo, hi): (f64, f64)) -> bool {
-    v.is_finite() && v >= lo && v <= hi
-}
+pub const START_X: Range = Range::closed(-0.3, 0.3);
+pub const START_Y: Range = Range::closed(-2.0, 2.0);
+pub const HEADING_DEG: Range = Range::closed(-360.0, 360.0);
+pub const START_SPEED: Range = Range::closed(0.0, 3.0);
 
 /// Check a scenario that did not come from a file (the scenarios a journal's Likert phase
 /// records): the same ranges as a file's, and the control box. Else what is wrong.
@@ -78,11 +75,8 @@ pub fn check_scenario(s: &NamedScenario) -> Result<(), String> {
             ("heading_deg", heading_deg, HEADING_DEG),
             ("speed", st[3], START_SPEED),
         ] {
-            if !within(v, range) {
-                return Err(format!(
-                    "{car}.{key} must be a number in [{}, {}], got {v}",
-                    range.0, range.1
-                ));
+            if !range.contains(v) {
+                return Err(format!("{car}.{key} must be a number in {range}, got {v}"));
             }
         }
     }
@@ -147,17 +141,17 @@ pub fn parse_scenario(source: &str, text: &str) -> Result<NamedScenario, InputEr
         ] {
             // A range a person can see and the planner can work in: the drawn pane is
             // x ∈ [−0.3, 0.3]; a speed of 1e300 never finished planning.
-            let (lo, hi) = match key {
+            let range = match key {
                 "x" => START_X,
                 "y" => START_Y,
                 "heading_deg" => HEADING_DEG,
                 _ => START_SPEED,
             };
-            if !within(v, (lo, hi)) {
+            if !range.contains(v) {
                 return Err(err(
                     section,
                     key,
-                    format!("must be a number in [{lo}, {hi}], got {v}"),
+                    format!("must be a number in {range}, got {v}"),
                 ));
             }
         }

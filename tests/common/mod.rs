@@ -109,3 +109,23 @@ pub fn run_within(args: &[&str]) -> Option<(Option<i32>, String)> {
     let _ = child.wait();
     None
 }
+
+/// What `draw` puts in a `w` × `h` terminal (ratatui's TestBackend).
+pub fn rendered(w: u16, h: u16, draw: impl FnOnce(&mut ratatui::Frame)) -> ratatui::buffer::Buffer {
+    let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(w, h)).expect("terminal");
+    t.draw(draw).expect("draw");
+    t.backend().buffer().clone()
+}
+
+/// A buffer's text, one line per row.
+pub fn text_of(buf: &ratatui::buffer::Buffer) -> String {
+    let area = buf.area;
+    (0..area.height)
+        .map(|y| {
+            (0..area.width)
+                .map(|x| buf[(x, y)].symbol())
+                .collect::<String>()
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
