@@ -56,7 +56,7 @@ fn round_trip(c: &mut Criterion) {
         })
     });
     group.finish();
-    external.finish();
+    external.finish().expect("the teacher ends cleanly");
 }
 
 criterion_group! {

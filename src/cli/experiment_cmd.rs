@@ -302,7 +302,12 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
     {
         let cancel = Arc::clone(&cancel);
         // A second handler cannot be installed in one process; without one, Ctrl-C kills.
-        let _ = ctrlc::set_handler(move || cancel.store(true, Ordering::Relaxed));
+        // External teachers run in process groups of their own, out of the terminal's reach:
+        // they are stopped here, and the runs talking to them are dropped as cancelled.
+        let _ = ctrlc::set_handler(move || {
+            cancel.store(true, Ordering::Relaxed);
+            drivepref::teacher::exec::stop_all();
+        });
     }
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(j) = args.jobs {

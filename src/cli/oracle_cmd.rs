@@ -166,6 +166,14 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             format!("`{teacher}` judges trajectories; feature-space queries have none"),
         )));
     }
+    if matches!(teacher, drivepref::teacher::Teacher::Exec(_)) {
+        // An external teacher runs in a process group of its own, out of the terminal's reach:
+        // SIGINT and SIGTERM stop it here, then end the run as the signal would have.
+        let _ = ctrlc::set_handler(|| {
+            drivepref::teacher::exec::stop_all();
+            std::process::exit(130);
+        });
+    }
     let mut teaching = Teaching::start(
         teacher,
         &engine.config().world,
@@ -236,7 +244,9 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
     } else {
         None
     };
-    teaching.finish();
+    teaching
+        .finish()
+        .map_err(|e| CliError::Teacher(e.to_string()))?;
     oracle::record_end(log.as_mut(), &engine).map_err(|e| run_error(e.into()))?;
     let r = if json {
         let mut line = json!({"summary": summary});

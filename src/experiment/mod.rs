@@ -192,6 +192,9 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
             });
             let r = match r {
                 Ok(r) => r?,
+                // A run that fails once the experiment is stopping (Ctrl-C stops the external
+                // teachers too) is dropped like a cancelled one; the first failure is the cause.
+                Err(_) if cancel.load(Ordering::Relaxed) => return None,
                 Err(e) => {
                     cancel.store(true, Ordering::Relaxed);
                     let mut f = failure.lock().unwrap_or_else(|p| p.into_inner());
@@ -306,7 +309,7 @@ fn run_one(
     } else {
         None
     };
-    teaching.finish();
+    teaching.finish()?;
     Ok(Some(RunResult {
         arm,
         run,

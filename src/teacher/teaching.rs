@@ -143,11 +143,15 @@ impl Teaching {
         }
     }
 
-    /// Tell an external teacher that nothing more will be asked, and let it exit.
-    pub fn finish(mut self) {
-        if let Some(p) = self.process.as_mut() {
-            p.finish(&protocol::end().to_string());
-        }
+    /// Tell an external teacher that nothing more will be asked, let it exit, and stop its
+    /// process group. A line it wrote unasked (a second reply to the last request, or anything
+    /// after `end`) is an error.
+    pub fn finish(mut self) -> Result<(), TeacherError> {
+        let Some(p) = self.process.as_mut() else {
+            return Ok(());
+        };
+        let ended = p.finish(&protocol::end().to_string());
+        ended.map_err(|s| self.fail("end", s))
     }
 }
 
