@@ -384,9 +384,9 @@ fn motion_and_contact_query(h: &mut Harness) {
     );
     let b = Trajectory::rollout(&world, &[0.13, 0.0, FRAC_PI_2 - 0.6, 1.0], &[[0.0, 1.0]; 5]);
     let range = drivepref::tui::lane_plot::X_RANGE;
-    let seen_a = Happenings::up_to(&a, &other, 5, range);
+    let seen_a = Happenings::up_to(&drivepref::world::Road::default(), &a, &other, 5, range);
     assert!(seen_a.contact.is_some() && seen_a.human.reverses());
-    let seen_b = Happenings::up_to(&b, &other, 5, range);
+    let seen_b = Happenings::up_to(&drivepref::world::Road::default(), &b, &other, 5, range);
     assert!(seen_b.contact.is_none() && seen_b.human.leaves_pane && !seen_b.human.reverses());
     let q = h.app.query.as_mut().expect("a query on screen");
     q.other = other;
@@ -524,6 +524,7 @@ fn a_resumed_likert_phase_opens_where_it_stopped() {
     let n = items.len();
     let start = |given: Vec<u8>| {
         Reply::Likert(Box::new(LikertStart {
+            world: drivepref::world::WorldModel::Road,
             items: items.clone(),
             given,
             dropped: Vec::new(),
@@ -573,4 +574,201 @@ fn no_answer_without_a_query() {
     });
     assert!(matches!(reply, Reply::Failed(_)), "{reply:?}");
     assert_eq!(task.engine.answers(), 0);
+}
+
+/// The two option panes of an elicitation screen `s` of width `w`.
+fn panes(s: &str, w: u16) -> (String, String) {
+    s.lines()
+        .map(|row| {
+            let cells: Vec<char> = row.chars().collect();
+            let half = (usize::from(w) - if w >= 110 { 36 } else { 28 }) / 2;
+            (
+                cells[..half].iter().collect::<String>() + "\n",
+                cells[half..2 * half].iter().collect::<String>() + "\n",
+            )
+        })
+        .unzip()
+}
+
+/// Put a road-world query on screen: both cars from their starts under constant controls.
+fn road_query(
+    h: &mut Harness,
+    other: ([f64; 4], [f64; 2]),
+    a: ([f64; 4], [f64; 2]),
+    b: ([f64; 4], [f64; 2]),
+) {
+    use drivepref::world::{Trajectory, World};
+    let world = World::road();
+    let roll = |(x, u): ([f64; 4], [f64; 2])| Trajectory::rollout(&world, &x, &[u; 5]);
+    let q = h.app.query.as_mut().expect("a query on screen");
+    q.other = roll(other);
+    q.a = roll(a);
+    q.b = roll(b);
+}
+
+/// The three cases of issue 20: the other car passes behind your path, the cars touch, and your
+/// body crosses the edge while its centre does not. In each, at every size, renderer and colour
+/// setting: the time marks on both paths, the speed readout, the body, and the plain words.
+#[test]
+fn the_picture_shows_time_speed_and_the_body() {
+    use std::f64::consts::FRAC_PI_2 as UP;
+    type Setup = fn(&mut Harness);
+    let cases: [(&str, Setup); 3] = [
+        ("passes_behind", |h| {
+            // You drive up the middle lane at 0.8; the other car starts just behind you on the
+            // left and steers hard right: it crosses your path behind you.
+            road_query(
+                h,
+                ([-0.13, -0.1, UP, 0.6], [-2.0, 0.6]),
+                ([0.0, 0.0, UP, 0.8], [0.0, 0.8]),
+                ([0.13, 0.0, UP, 0.5], [0.0, 0.5]),
+            )
+        }),
+        ("touch", |h| {
+            // A runs into the slower car ahead in its lane; B keeps to the right-hand lane.
+            road_query(
+                h,
+                ([0.0, 0.5, UP, 0.3], [0.0, 0.3]),
+                ([0.0, 0.0, UP, 1.0], [0.0, 1.0]),
+                ([0.13, 0.0, UP, 0.5], [0.0, 0.5]),
+            )
+        }),
+        ("body_over_edge", |h| {
+            // A's centre keeps 0.02 inside the right edge (0.195): its body is over it.
+            road_query(
+                h,
+                ([-0.13, 0.5, UP, 0.5], [0.0, 0.5]),
+                ([0.175, 0.0, UP, 0.5], [0.0, 0.5]),
+                ([0.13, 0.0, UP, 0.5], [0.0, 0.5]),
+            )
+        }),
+    ];
+    for (case, setup) in cases {
+        for (plot, plot_name) in [(PlotStyle::Ascii, "ascii"), (PlotStyle::Braille, "braille")] {
+            for color in [false, true] {
+                let mut h = Harness::new(20);
+                h.app.plot = plot;
+                h.app.color = color;
+                setup(&mut h);
+                for (w, ht) in [(80, 24), (120, 40)] {
+                    let s = h.screen(w, ht);
+                    let (pane_a, pane_b) = panes(&s, w);
+                    let side = side_text(&s);
+                    let tag = format!("{case} {plot_name} {w}x{ht} color={color}");
+                    // Time: the steps 1..4 of both cars (your path's digits and the other's).
+                    for k in ['1', '2', '3', '4'] {
+                        let marks = pane_b.chars().filter(|&c| c == k).count();
+                        assert!(marks >= 1, "{tag}: step {k}\n{s}");
+                    }
+                    // The body: both sides of your car at its start and now.
+                    assert!(pane_a.contains('(') && pane_a.contains(')'), "{tag}\n{s}");
+                    match case {
+                        "passes_behind" => {
+                            assert!(
+                                pane_a.contains("v 0.80->0.80 fast")
+                                    || pane_a.contains("speed 0.80->0.80, mean 0.80 fast"),
+                                "{tag}\n{s}"
+                            );
+                            assert!(
+                                !pane_a.contains('X') && !pane_a.contains("touch"),
+                                "{tag}\n{s}"
+                            );
+                            assert!(
+                                !side.contains("A touches") && !side.contains("both touch"),
+                                "{tag}\n{side}"
+                            );
+                        }
+                        "touch" => {
+                            assert!(pane_a.contains('X') && pane_a.contains('x'), "{tag}\n{s}");
+                            assert!(pane_a.contains("X touch 0."), "{tag}\n{s}");
+                            assert!(pane_a.contains("fast"), "{tag}\n{s}");
+                            assert!(
+                                side.contains("A vs B: A touches the other car"),
+                                "{tag}\n{side}"
+                            );
+                            // X is where your car is then: between your start and now.
+                            let row_of = |p: &str, c: char| p.lines().position(|l| l.contains(c));
+                            assert!(row_of(&pane_a, 'X') < row_of(&pane_a, '*'), "{tag}\n{s}");
+                        }
+                        _ => {
+                            assert!(pane_a.contains("() over edge"), "{tag}\n{s}");
+                            assert!(!pane_b.contains("edge"), "{tag}\n{s}");
+                            assert!(side.contains("A crosses the road edge"), "{tag}\n{side}");
+                            // The body's right side is drawn on or beyond the edge's column.
+                            if plot == PlotStyle::Ascii {
+                                let edge_col =
+                                    pane_b.lines().find_map(|l| l.rfind('#')).expect("an edge");
+                                let body_col = pane_a
+                                    .lines()
+                                    .filter_map(|l| l.rfind(')'))
+                                    .max()
+                                    .expect("a body");
+                                assert!(body_col >= edge_col, "{tag}\n{s}");
+                            }
+                        }
+                    }
+                    if plot == PlotStyle::Ascii {
+                        assert!(s.is_ascii(), "{tag}");
+                    }
+                    let name = format!(
+                        "picture_{case}_{plot_name}_{}_{w}x{ht}",
+                        if color { "color" } else { "no_color" }
+                    );
+                    insta::assert_snapshot!(name, s);
+                }
+            }
+        }
+    }
+}
+
+/// One vertical scale for every question: the same speed covers the same rows; and `stops` is
+/// never said of a car still moving at the end.
+#[test]
+fn one_scale_for_the_session_and_stops_means_stopped() {
+    use std::f64::consts::FRAC_PI_2 as UP;
+    let rows_covered = |start_y: f64, speed: f64| {
+        let mut h = Harness::new(20);
+        road_query(
+            &mut h,
+            ([-0.13, 0.6, UP, 0.5], [0.0, 0.5]),
+            ([0.0, start_y, UP, speed], [0.0, speed]),
+            ([0.13, start_y, UP, 0.3], [0.0, 0.3]),
+        );
+        let (pane_a, _) = panes(&h.screen(80, 24), 80);
+        let rows: Vec<usize> = pane_a
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| l.starts_with('|') && !l.contains("o you"))
+            .filter(|(_, l)| l.contains('*') || l.contains('o'))
+            .map(|(i, _)| i)
+            .collect();
+        rows.last().copied().unwrap_or(0) - rows.first().copied().unwrap_or(0)
+    };
+    // Two questions with different starts and the same speed: the same rows.
+    assert_eq!(rows_covered(-0.1, 0.6), rows_covered(0.2, 0.6));
+    // Faster covers more rows; a question with a different other car does not change that.
+    assert!(rows_covered(0.0, 0.9) > rows_covered(0.0, 0.4));
+    // A car that stands still and then drives off at 0.3 has not stopped.
+    use drivepref::world::{Trajectory, World};
+    let world = World::road();
+    let mut h = Harness::new(20);
+    let restart = Trajectory::rollout(
+        &world,
+        &[0.0, 0.0, UP, 0.0],
+        &[[0.0, 0.0], [0.0, 0.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0]],
+    );
+    assert!(restart.states[5][3] > 0.05);
+    let q = h.app.query.as_mut().expect("a query");
+    q.a = restart;
+    q.b = Trajectory::rollout(&world, &[0.13, 0.0, UP, 0.0], &[[0.0, 0.0]; 5]);
+    q.other = Trajectory::rollout(&world, &[-0.13, 0.6, UP, 0.5], &[[0.0, 0.5]; 5]);
+    let s = h.screen(80, 24);
+    let (pane_a, pane_b) = panes(&s, 80);
+    assert!(!pane_a.contains("stops"), "{s}");
+    assert!(pane_b.contains("stops"), "{s}");
+    let side = side_text(&s);
+    assert!(
+        side.contains("B stops") && !side.contains("A stops"),
+        "{side}"
+    );
 }

@@ -73,6 +73,10 @@ pub struct App {
     /// is visible, and every key but quit is ignored.
     pub too_small: bool,
     pub quit: bool,
+    /// The world of the session, once the engine has said (names the features).
+    pub world: Option<crate::world::WorldModel>,
+    /// An undo of an answer was asked: the next query's arrival confirms it on screen.
+    pub undoing: bool,
 }
 
 /// Something that happened.
@@ -117,6 +121,8 @@ impl App {
             too_small: false,
             finished: false,
             quit: false,
+            undoing: false,
+            world: None,
         }
     }
 
@@ -180,6 +186,13 @@ impl App {
         match reply {
             Reply::Query(q) => {
                 self.thinking = false;
+                if std::mem::take(&mut self.undoing) {
+                    self.status = format!(
+                        "Undone: your answer to query {} is taken back; answer it again.",
+                        q.index
+                    );
+                }
+                self.world = Some(q.world);
                 self.query = Some(*q);
                 self.playback = Playback {
                     step: STEPS,
@@ -190,6 +203,7 @@ impl App {
             Reply::Likert(start) => {
                 self.thinking = false;
                 let start = *start;
+                self.world = Some(start.world);
                 self.ratings = (0..start.items.len())
                     .map(|i| start.given.get(i).copied())
                     .collect();
@@ -212,6 +226,7 @@ impl App {
             Reply::Recorded => {}
             Reply::NothingToUndo => {
                 self.thinking = false;
+                self.undoing = false;
                 self.status = "nothing to undo".into();
             }
             Reply::Failed(e) => {
@@ -324,13 +339,18 @@ impl App {
             KeyCode::Char('s') => Answer::Skip,
             KeyCode::Char('f') => {
                 if self.query.as_ref().is_some_and(|q| q.index > 1) {
+                    // With only skips so far, the dialog warns that nothing was learned.
                     self.overlay = Overlay::ConfirmFinish;
                 } else {
                     self.status = "answer at least one query first".into();
                 }
                 return Vec::new();
             }
-            KeyCode::Char('u') => return self.once_answered(Request::Undo, "nothing to undo"),
+            KeyCode::Char('u') => {
+                let out = self.once_answered(Request::Undo, "nothing to undo");
+                self.undoing = !out.is_empty();
+                return out;
+            }
             _ => return Vec::new(),
         };
         self.ask(Request::Answer {
@@ -406,7 +426,7 @@ impl App {
             return Vec::new();
         }
         self.ratings[i - 1] = None;
-        self.status.clear();
+        self.status = format!("Undone: the rating of item {i} is taken back; rate it again.");
         self.show_item(i - 1);
         vec![Request::UndoRating { index: i - 1 }]
     }

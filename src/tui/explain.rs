@@ -4,14 +4,9 @@
 //! a difference too small to see on the plot is never claimed.
 
 use super::lane_plot::X_RANGE;
-use super::picture::Happenings;
+use super::picture::{EDGE_NEAR, Happenings};
 use crate::teacher::seen::Seen;
-use crate::world::geometry::footprint_gap;
 use crate::world::{HORIZON, Road, Trajectory};
-
-/// Closer than this (road units) without touching is a near miss worth naming (a car is 0.15
-/// long, 0.075 wide).
-pub const NEAR_MISS: f64 = 0.03;
 
 /// The smallest differences a person can see on an 80-column plot (about one cell).
 const GAP_VISIBLE: f64 = 0.03;
@@ -19,37 +14,28 @@ const SPEED_VISIBLE: f64 = 0.05;
 /// In half-lane widths (0.065): 0.4 is 0.026, about one column.
 const LANE_VISIBLE: f64 = 0.4;
 const EDGE_VISIBLE: f64 = 0.03;
-/// The edge is worth naming only when a car comes this near it.
-const EDGE_NEAR: f64 = 0.04;
 const HEADING_VISIBLE: f64 = 0.1;
 
 /// What one option shows.
 struct Look {
     seen: Seen,
     still: bool,
-    /// It comes nearer the other car than [`NEAR_MISS`] and nearer than where both started (a
-    /// gap at the start is the scenario's, the same in A and B).
+    /// It comes nearer the other car than `picture::NEAR_MISS` and nearer than where both
+    /// started: the moment the plot draws your car's body at (`picture::Happenings`).
     near_miss: bool,
 }
 
 impl Look {
     fn of(road: &Road, human: &Trajectory, other: &Trajectory) -> Self {
         let seen = Seen::watch(road, &human.states, &other.states);
-        let start_gap = footprint_gap(&human.states[0], &other.states[0]);
+        let happenings = Happenings::up_to(road, human, other, HORIZON, X_RANGE);
         Look {
             seen,
-            still: Happenings::up_to(human, other, HORIZON, X_RANGE)
-                .human
-                .stands_still(),
-            near_miss: !seen.contact()
-                && seen.min_gap < NEAR_MISS
-                && seen.min_gap < start_gap - START_GAP_SLACK,
+            still: happenings.human.stands_still(),
+            near_miss: happenings.near_miss.is_some(),
         }
     }
 }
-
-/// How much nearer than at the start a near miss must come (road units).
-const START_GAP_SLACK: f64 = 0.005;
 
 /// "A …", "B …" or "Both …" for an event that happens in `a`, `b`, both or neither.
 fn event(a: bool, b: bool, what: &str, both: &str) -> Option<String> {

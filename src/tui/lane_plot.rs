@@ -5,7 +5,8 @@
 //! sides as `<` / `>` on its edge.
 
 use super::picture::{CarHappenings, Happenings, Motion};
-use crate::world::{Road, Trajectory};
+use crate::world::geometry::corners;
+use crate::world::{Road, State, Trajectory};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
@@ -16,21 +17,24 @@ use ratatui::widgets::canvas::{Canvas, Line as CanvasLine};
 /// Lateral extent shown: a little beyond the fences at ±0.26.
 pub const X_RANGE: (f64, f64) = (-0.30, 0.30);
 
-/// The y-range that fits every trajectory given, with a margin.
-pub fn y_range(trajectories: &[&Trajectory]) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for t in trajectories {
-        for s in &t.states {
-            lo = lo.min(s[1]);
-            hi = hi.max(s[1]);
-        }
-    }
+/// The vertical extent of every plot of a session (road units): the top speed 1 for the 1 s
+/// shown, a car length and margins. One scale for every question and rating, so the same speed
+/// covers the same rows everywhere; a car beyond the top or bottom is an arrow on that edge.
+pub const Y_SPAN: f64 = 1.35;
+/// How far below your car's start the plot begins.
+pub const Y_BELOW_START: f64 = 0.12;
+
+/// The y-range of a plot of your car's trajectories `humans` (the same start, or starts of one
+/// scenario): [`Y_SPAN`] tall, from [`Y_BELOW_START`] below the lowest start.
+pub fn y_range(humans: &[&Trajectory]) -> (f64, f64) {
+    let lo = humans
+        .iter()
+        .map(|t| t.states[0][1])
+        .fold(f64::INFINITY, f64::min);
     if !lo.is_finite() {
-        return (0.0, 1.0);
+        return (0.0, Y_SPAN);
     }
-    let span = (hi - lo).max(0.3);
-    let mid = 0.5 * (hi + lo);
-    (mid - 0.55 * span, mid + 0.55 * span)
+    (lo - Y_BELOW_START, lo - Y_BELOW_START + Y_SPAN)
 }
 
 /// A lane plot of one option.
@@ -67,6 +71,17 @@ pub mod glyph {
     pub const CONTACT: char = 'X';
     pub const OFF_LEFT: char = '<';
     pub const OFF_RIGHT: char = '>';
+    pub const OFF_TOP: char = '^';
+    pub const OFF_BOTTOM: char = 'v';
+    /// The other car where it is at the moment of contact (or of the near miss).
+    pub const OTHER_THEN: char = 'x';
+    /// The two sides of a car's footprint, where its body is drawn.
+    pub const BODY_LEFT: char = '(';
+    pub const BODY_RIGHT: char = ')';
+    /// Step k (at k·dt seconds) on both cars' paths: `1`, `2`, … .
+    pub fn step(k: usize) -> char {
+        char::from_digit(k as u32 % 10, 10).unwrap_or('?')
+    }
     pub const EDGE: char = '#';
     pub const LANE_LINE: char = ':';
 }
@@ -102,15 +117,37 @@ impl Grid {
             self.cells[r * self.w + c] = (ch, ink);
         }
     }
-    /// Put `ch` at (x, y); a point beyond the pane's sides puts an arrow at its edge instead.
+    /// Put `ch` at (x, y); a point beyond the pane's sides puts an arrow at its side instead,
+    /// one beyond its top or bottom an arrow on that edge.
     fn put_or_arrow(&mut self, x: f64, y: f64, ch: char, ink: Ink) {
-        if x < self.x.0 {
+        let inside_x = x.clamp(self.x.0, self.x.1 - 1e-9 * (self.x.1 - self.x.0));
+        let inside_y = y.clamp(self.y.0 + 1e-9, self.y.1 - 1e-9 * (self.y.1 - self.y.0));
+        if y >= self.y.1 {
+            self.put(inside_x, inside_y, glyph::OFF_TOP, ink);
+        } else if y < self.y.0 {
+            self.put(inside_x, inside_y, glyph::OFF_BOTTOM, ink);
+        } else if x < self.x.0 {
             self.put(self.x.0, y, glyph::OFF_LEFT, ink);
         } else if x >= self.x.1 {
-            let inside = self.x.1 - 1e-9 * (self.x.1 - self.x.0);
-            self.put(inside, y, glyph::OFF_RIGHT, ink);
+            self.put(inside_x, y, glyph::OFF_RIGHT, ink);
         } else {
             self.put(x, y, ch, ink);
+        }
+    }
+    /// The body of a car at `s`: its footprint's sides as `(` and `)` on the row of its centre,
+    /// where they fall in other cells than the centre's.
+    fn put_body(&mut self, s: &State<f64>, ink: Ink) {
+        let xs = corners(s).map(|c| c.0);
+        let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (Some(centre), Some(_)) = (self.col(s[0]), self.row(s[1])) else {
+            return;
+        };
+        if self.col(lo).is_some_and(|c| c != centre) {
+            self.put(lo, s[1], glyph::BODY_LEFT, ink);
+        }
+        if self.col(hi).is_some_and(|c| c != centre) {
+            self.put(hi, s[1], glyph::BODY_RIGHT, ink);
         }
     }
     fn lines(&self) -> Vec<String> {
@@ -172,7 +209,7 @@ enum Layers {
 fn grid(p: &LanePlot<'_>, w: usize, h: usize, layers: Layers) -> Grid {
     let mut grid = Grid::new(w, h, p.y_range);
     let dy = (grid.y.1 - grid.y.0) / h as f64;
-    let seen = Happenings::up_to(p.human, p.other, p.step, X_RANGE);
+    let seen = Happenings::up_to(p.road, p.human, p.other, p.step, X_RANGE);
     if layers != Layers::MarksOnly {
         for r in 0..h {
             let y = grid.y.1 - (r as f64 + 0.5) * dy;
@@ -196,15 +233,40 @@ fn grid(p: &LanePlot<'_>, w: usize, h: usize, layers: Layers) -> Grid {
         });
     }
     let step = p.step.min(p.human.states.len() - 1);
+    // The same instants on both paths: step k where each car is at k·dt.
+    for k in 1..step {
+        for (t, ink) in [(p.other, Ink::Other), (p.human, Ink::Human)] {
+            let s = t.states[k];
+            grid.put_or_arrow(s[0], s[1], glyph::step(k), ink);
+        }
+    }
     let (o0, h0) = (p.other.states[0], p.human.states[0]);
+    let (o, hs) = (p.other.states[step], p.human.states[step]);
+    // The bodies where they matter: at the start, now, and where the footprint nears the edge.
+    for (s, ink) in [
+        (o0, Ink::Other),
+        (h0, Ink::Human),
+        (o, Ink::Other),
+        (hs, Ink::Human),
+    ] {
+        grid.put_body(&s, ink);
+    }
+    if let Some(e) = seen.edge {
+        grid.put_body(&e, Ink::Contact);
+    }
+    // Contact (or a near miss): your car's body where it is then, and the other car where it is
+    // then, x; X at your car's centre at the moment of contact, drawn last.
+    let then = seen.contact.or(seen.near_miss);
+    if let Some(m) = then {
+        grid.put_body(&m.human, Ink::Contact);
+        grid.put_or_arrow(m.other[0], m.other[1], glyph::OTHER_THEN, Ink::Contact);
+    }
     grid.put_or_arrow(o0[0], o0[1], glyph::OTHER_START, Ink::Other);
     grid.put_or_arrow(h0[0], h0[1], glyph::HUMAN_START, Ink::Human);
-    let o = p.other.states[step];
     grid.put_or_arrow(o[0], o[1], glyph::OTHER, Ink::Other);
-    let hs = p.human.states[step];
     grid.put_or_arrow(hs[0], hs[1], glyph::HUMAN, Ink::Human);
     if let Some(c) = seen.contact {
-        grid.put(c.at.0, c.at.1, glyph::CONTACT, Ink::Contact);
+        grid.put_or_arrow(c.human[0], c.human[1], glyph::CONTACT, Ink::Contact);
     }
     grid
 }
@@ -344,7 +406,7 @@ mod tests {
             human: &human,
             other: &other,
             step: 5,
-            y_range: y_range(&[&human, &other]),
+            y_range: y_range(&[&human]),
             braille: false,
             color: false,
         };

@@ -3,8 +3,8 @@
 //! pane's sides. Measured from the states over the continuous motion (`world::geometry`), never
 //! from the features, so the screen says what a person would see if the cars were real.
 
-use crate::world::Trajectory;
-use crate::world::geometry::{SUBSTEPS, footprints_overlap, motion};
+use crate::world::geometry::{SUBSTEPS, corners, footprint_gap, footprints_overlap, motion};
+use crate::world::{Road, State, Trajectory};
 
 /// Below this distance in one step (0.2 s), ending below [`STILL_SPEED`], a car counts as
 /// standing still (road units; a car is 0.15 long).
@@ -14,14 +14,31 @@ pub const STILL_DISTANCE: f64 = 0.004;
 /// is pulling away, not stopped.
 pub const STILL_SPEED: f64 = 0.02;
 
-/// The first moment the two footprints overlap.
+/// Closer than this (road units) without touching is a near miss worth naming and drawing (a car
+/// is 0.15 long, 0.075 wide; about one cell of an 80-column plot).
+pub const NEAR_MISS: f64 = 0.03;
+/// How much nearer than at the start a near miss must come (road units): a gap at the start is
+/// the scenario's, the same in A and B.
+pub const START_GAP_SLACK: f64 = 0.005;
+/// The road edge is worth drawing the body at (and naming) when the footprint comes this near.
+pub const EDGE_NEAR: f64 = 0.04;
+/// Nearer the edge than this (road units, a third of a cell of an 80-column plot), the body
+/// rides on it: the note says "on edge".
+pub const ON_EDGE: f64 = 0.01;
+/// A car whose speed at the end is above this has not stopped, whatever it did before.
+pub const STOPPED_SPEED: f64 = 0.05;
+
+/// Both cars at one moment of the continuous motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Contact {
-    /// Midway between the two cars' centres at that moment.
-    pub at: (f64, f64),
+pub struct Moment {
+    pub human: State<f64>,
+    pub other: State<f64>,
     /// Time in steps (fractional: the motion is followed between states).
     pub step: f64,
 }
+
+/// The first moment the two footprints overlap.
+pub type Contact = Moment;
 
 /// How one car moves in each step shown.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,6 +57,46 @@ pub struct CarHappenings {
     pub steps: Vec<Motion>,
     /// Whether some state shown lies beyond the pane's sides (`x_range`).
     pub leaves_pane: bool,
+    /// Speed at the start, at the step shown, and the mean over the states shown.
+    pub speed: SpeedReadout,
+}
+
+/// What the speed readout under a plot says.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedReadout {
+    pub start: f64,
+    pub end: f64,
+    pub mean: f64,
+}
+
+impl SpeedReadout {
+    /// Slow, moderate or fast, of the mean (top speed is 1: u₂ = 1 against friction 1).
+    pub fn word(&self) -> &'static str {
+        if self.mean < 0.3 {
+            "slow"
+        } else if self.mean <= 0.7 {
+            "moderate"
+        } else {
+            "fast"
+        }
+    }
+
+    /// `v 0.50->0.62 moderate`, with the mean where `width` allows.
+    pub fn line(&self, width: usize) -> String {
+        let short = format!("v {:.2}->{:.2} {}", self.start, self.end, self.word());
+        let long = format!(
+            "speed {:.2}->{:.2}, mean {:.2} {}",
+            self.start,
+            self.end,
+            self.mean,
+            self.word()
+        );
+        if long.chars().count() <= width {
+            long
+        } else {
+            short
+        }
+    }
 }
 
 impl CarHappenings {
@@ -60,15 +117,26 @@ impl CarHappenings {
             })
             .collect();
         let leaves_pane = shown.iter().any(|s| s[0] < x_range.0 || s[0] > x_range.1);
-        CarHappenings { steps, leaves_pane }
+        let speed = SpeedReadout {
+            start: shown[0][3],
+            end: shown[shown.len() - 1][3],
+            mean: shown.iter().map(|s| s[3]).sum::<f64>() / shown.len() as f64,
+        };
+        CarHappenings {
+            steps,
+            leaves_pane,
+            speed,
+        }
     }
 
     pub fn reverses(&self) -> bool {
         self.steps.contains(&Motion::Reversing)
     }
 
+    /// It stood still in some step and is not moving at the end (above [`STOPPED_SPEED`] it has
+    /// driven on, and "stops" would be false of what the plot shows last).
     pub fn stands_still(&self) -> bool {
-        self.steps.contains(&Motion::Still)
+        self.steps.contains(&Motion::Still) && self.speed.end.abs() <= STOPPED_SPEED
     }
 }
 
@@ -76,42 +144,106 @@ impl CarHappenings {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Happenings {
     pub contact: Option<Contact>,
+    /// The closest approach, when it is a near miss (nearer than [`NEAR_MISS`] without touching,
+    /// and nearer than at the start).
+    pub near_miss: Option<Moment>,
+    /// Where your car's footprint comes nearest a painted edge (or farthest beyond it), when that
+    /// is within [`EDGE_NEAR`] of it.
+    pub edge: Option<State<f64>>,
     pub human: CarHappenings,
     pub other: CarHappenings,
 }
 
+/// The footprint's clearance from the painted edges: negative beyond them.
+pub fn edge_clearance(road: &Road, s: &State<f64>) -> f64 {
+    let [lo, hi] = road.painted_edges();
+    corners(s)
+        .iter()
+        .map(|c| (c.0 - lo).min(hi - c.0))
+        .fold(f64::INFINITY, f64::min)
+}
+
 impl Happenings {
-    /// Watch `human` and `other` from step 0 to `step`, in a pane spanning `x_range`.
-    pub fn up_to(human: &Trajectory, other: &Trajectory, step: usize, x_range: (f64, f64)) -> Self {
+    /// Watch `human` and `other` from step 0 to `step`, on `road`, in a pane spanning `x_range`.
+    pub fn up_to(
+        road: &Road,
+        human: &Trajectory,
+        other: &Trajectory,
+        step: usize,
+        x_range: (f64, f64),
+    ) -> Self {
         let last = step.min(human.states.len() - 1);
         let (hm, om) = (
             motion(&human.states[..=last]),
             motion(&other.states[..=last]),
         );
+        let moment = |i: usize| Moment {
+            human: hm[i],
+            other: om[i],
+            step: i as f64 / SUBSTEPS as f64,
+        };
         let contact = hm
             .iter()
             .zip(&om)
             .position(|(h, o)| footprints_overlap(h, o))
-            .map(|i| Contact {
-                at: (0.5 * (hm[i][0] + om[i][0]), 0.5 * (hm[i][1] + om[i][1])),
-                step: i as f64 / SUBSTEPS as f64,
-            });
+            .map(moment);
+        let near_miss = if contact.is_some() {
+            None
+        } else {
+            let start_gap = footprint_gap(&human.states[0], &other.states[0]);
+            let (i, gap) = hm
+                .iter()
+                .zip(&om)
+                .map(|(h, o)| footprint_gap(h, o))
+                .enumerate()
+                .fold(
+                    (0, f64::INFINITY),
+                    |best, (i, g)| {
+                        if g < best.1 { (i, g) } else { best }
+                    },
+                );
+            (gap < NEAR_MISS && gap < start_gap - START_GAP_SLACK).then(|| moment(i))
+        };
+        let edge = hm
+            .iter()
+            .map(|s| (edge_clearance(road, s), *s))
+            .fold(None, |best: Option<(f64, State<f64>)>, (c, s)| match best {
+                Some((b, _)) if b <= c => best,
+                _ => Some((c, s)),
+            })
+            .filter(|(c, _)| *c < EDGE_NEAR)
+            .map(|(_, s)| s);
         Happenings {
             contact,
+            near_miss,
+            edge,
             human: CarHappenings::of(human, last, x_range),
             other: CarHappenings::of(other, last, x_range),
         }
     }
 
-    /// A few words for the pane's note line: contact first, then leaving the pane, reversing,
-    /// standing still (`dt`: seconds per step). Empty when none of these happens.
-    pub fn note(&self, dt: f64) -> String {
+    /// A few words for the pane's note line: contact first, then leaving the pane, the road
+    /// edge, reversing, standing still (`dt`: seconds per step). Empty when none of these
+    /// happens.
+    pub fn note(&self, road: &Road, dt: f64) -> String {
         let mut words = Vec::new();
         if let Some(c) = self.contact {
             words.push(format!("X touch {:.1}s", c.step * dt));
+        } else if self.near_miss.is_some() {
+            words.push("x near miss".to_string());
         }
         if self.human.leaves_pane {
             words.push("<> off pane".to_string());
+        }
+        if let Some(s) = self.edge {
+            let [lo, hi] = road.painted_edges();
+            if s[0] < lo || s[0] > hi {
+                words.push("() off road".to_string());
+            } else if edge_clearance(road, &s) < 0.0 {
+                words.push("() over edge".to_string());
+            } else if edge_clearance(road, &s) < ON_EDGE {
+                words.push("() on edge".to_string());
+            }
         }
         if self.human.reverses() {
             words.push("~ reverses".to_string());
@@ -147,26 +279,31 @@ pub(crate) mod tests {
         // Same lane, the human car 0.3 behind and 0.11 per step faster: bumpers meet after 1.36
         // steps, first seen at the next of 8 samples per step, 1.375.
         let (h, o) = (straight(0.0, 0.0, 0.16), straight(0.0, 0.3, 0.05));
-        assert_eq!(Happenings::up_to(&h, &o, 1, x_range).contact, None);
-        let c = Happenings::up_to(&h, &o, 5, x_range)
+        assert_eq!(
+            Happenings::up_to(&Road::default(), &h, &o, 1, x_range).contact,
+            None
+        );
+        let c = Happenings::up_to(&Road::default(), &h, &o, 5, x_range)
             .contact
             .expect("they touch");
         assert!((c.step - 1.375).abs() < 1e-9, "{c:?}");
-        assert!((c.at.1 - (0.22 + 0.36875) / 2.0).abs() < 1e-9, "{c:?}");
+        // The moment is where each car is then: yours at 0.22, the other at 0.36875.
+        assert!((c.human[1] - 0.22).abs() < 1e-9, "{c:?}");
+        assert!((c.other[1] - 0.36875).abs() < 1e-9, "{c:?}");
         // Backwards along the heading: reversing; not moving: still; beside: no contact.
         let back = straight(0.13, 0.5, -0.05);
         let still = straight(-0.13, 0.5, 0.0);
-        let seen = Happenings::up_to(&back, &still, 5, x_range);
+        let seen = Happenings::up_to(&Road::default(), &back, &still, 5, x_range);
         assert_eq!(seen.contact, None);
         assert!(seen.human.reverses() && !seen.human.stands_still());
         assert!(seen.other.stands_still() && !seen.other.reverses());
-        assert_eq!(seen.note(0.2), "~ reverses");
+        assert_eq!(seen.note(&Road::default(), 0.2), "~ reverses");
         let off = straight(0.35, 0.0, 0.1);
-        let seen = Happenings::up_to(&off, &o, 5, x_range);
+        let seen = Happenings::up_to(&Road::default(), &off, &o, 5, x_range);
         assert!(seen.human.leaves_pane && !seen.other.leaves_pane);
         assert!(
-            Happenings::up_to(&h, &o, 5, x_range)
-                .note(0.2)
+            Happenings::up_to(&Road::default(), &h, &o, 5, x_range)
+                .note(&Road::default(), 0.2)
                 .starts_with("X touch 0.")
         );
     }

@@ -196,7 +196,7 @@ impl ReplayView {
             title,
         );
         let [pa, pb, side] = elicit_layout(body);
-        let range = y_range(&[&s.a, &s.b, &s.other]);
+        let range = y_range(&[&s.a, &s.b]);
         for (name, human, pane, letter) in [("A", &s.a, pa, Answer::A), ("B", &s.b, pb, Answer::B)]
         {
             let chosen = if s.answer == letter {

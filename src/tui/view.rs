@@ -166,8 +166,9 @@ impl PlotPane<'_> {
         let b = block(self.title);
         let inner = b.inner(pane);
         frame.render_widget(b, pane);
-        let [plot, legend, note] = Layout::vertical([
+        let [plot, legend, speed, note] = Layout::vertical([
             Constraint::Min(3),
+            Constraint::Length(1),
             Constraint::Length(1),
             Constraint::Length(1),
         ])
@@ -191,14 +192,18 @@ impl PlotPane<'_> {
             Paragraph::new(format!("o you r other {state}t={t:.1}s")),
             legend,
         );
-        let seen = Happenings::up_to(self.human, self.other, self.step, X_RANGE);
+        let seen = Happenings::up_to(&road, self.human, self.other, self.step, X_RANGE);
+        frame.render_widget(
+            Paragraph::new(seen.human.speed.line(usize::from(speed.width))),
+            speed,
+        );
         let style = if self.color {
             Style::default().add_modifier(Modifier::BOLD)
         } else {
             Style::default()
         };
         frame.render_widget(
-            Paragraph::new(seen.note(self.step_seconds)).style(style),
+            Paragraph::new(seen.note(&road, self.step_seconds)).style(style),
             note,
         );
     }
@@ -208,7 +213,7 @@ fn draw_elicit(app: &App, frame: &mut Frame, area: Rect) {
     let [a_area, b_area, side] = elicit_layout(area);
     match &app.query {
         Some(q) => {
-            let range = y_range(&[&q.a, &q.b, &q.other]);
+            let range = y_range(&[&q.a, &q.b]);
             for (title, human, pane) in [("A", &q.a, a_area), ("B", &q.b, b_area)] {
                 PlotPane::of(app, title, human, &q.other, range).draw(frame, pane);
             }
@@ -228,7 +233,7 @@ pub fn scenario_range(items: &[crate::likert::LikertItem], scenario: &str) -> (f
     let same: Vec<&crate::world::Trajectory> = items
         .iter()
         .filter(|it| it.scenario.name == scenario)
-        .flat_map(|it| [&it.human, &it.other])
+        .map(|it| &it.human)
         .collect();
     y_range(&same)
 }
@@ -348,12 +353,11 @@ fn draw_likert(app: &App, frame: &mut Frame, area: Rect, i: usize) {
     lines.push(Line::raw(scale));
     lines.push(Line::raw(""));
     lines.push(Line::raw(format!(
-        "{} of {} rated. The order is random and the source of",
+        "{} of {} rated. The order is random, and which reward drove each trajectory is hidden \
+         until the end. u takes back the last rating.",
         app.ratings.iter().filter(|r| r.is_some()).count(),
         app.likert.len()
     )));
-    lines.push(Line::raw("each trajectory is hidden until the end."));
-    lines.push(Line::raw("u takes back the last rating."));
     if !app.status.is_empty() {
         lines.push(Line::raw(app.status.clone()));
     }
@@ -401,6 +405,32 @@ fn draw_summary(app: &App, frame: &mut Frame, area: Rect) {
         None => "One-way ANOVA: not enough ratings.".to_string(),
     }));
     lines.push(Line::raw(""));
+    // The blinding lifted: which items the learned reward drove, and the reward itself.
+    let learned: Vec<String> = app
+        .likert
+        .iter()
+        .enumerate()
+        .filter(|(_, it)| it.condition == Condition::Learned)
+        .map(|(i, _)| (i + 1).to_string())
+        .collect();
+    if let Some(w) = app
+        .likert
+        .iter()
+        .find(|it| it.condition == Condition::Learned)
+    {
+        lines.push(Line::raw(format!(
+            "The learned reward w* drove items {}.",
+            learned.join(", ")
+        )));
+        let names = app.world.unwrap_or_default().feature_names();
+        let weights: Vec<String> = names
+            .iter()
+            .zip(w.weights.iter())
+            .map(|(n, x)| format!("{n} {x:+.2}"))
+            .collect();
+        lines.push(Line::raw(format!("w*: {}", weights.join(", "))));
+        lines.push(Line::raw(""));
+    }
     if !app.dropped.is_empty() {
         let which: Vec<String> = app
             .dropped
@@ -442,55 +472,79 @@ fn centered(area: Rect, w: u16, h: u16) -> Rect {
 
 /// Every key, for the help overlay.
 pub const HELP: [(&str, &str); 13] = [
-    ("a", "A is better (elicitation)"),
-    ("b", "B is better (elicitation)"),
+    ("a", "A is better"),
+    ("b", "B is better"),
     ("=", "A and B are about equal"),
-    ("s", "skip (teaches nothing; counts as a question)"),
-    ("u", "undo the last answer or rating"),
-    ("f", "finish asking now (asks first)"),
-    ("1-7", "rate a trajectory (Likert phase)"),
+    ("s", "skip (counts as a question)"),
+    ("u", "undo the last answer/rating"),
+    ("f", "finish asking (asks first)"),
+    ("1-7", "rate a trajectory (ratings)"),
     ("space", "play / pause the 5 steps"),
     ("<- ->", "step back / forward in time"),
     ("?", "show / hide this help"),
-    ("q, esc", "quit (asks first; nothing is lost)"),
-    ("ctrl-c", "quit at once (nothing is lost)"),
-    ("y / n", "confirm / cancel quitting"),
+    ("q, esc", "quit (asks; nothing is lost)"),
+    ("ctrl-c", "quit at once (nothing lost)"),
+    ("y / n", "confirm / cancel"),
 ];
 
-/// What the lane plots draw, for the help overlay.
-pub const PLOT_LEGEND: [&str; 3] = [
-    "o your car, r the other; * your start, + its start;",
-    "~ a step backwards; X where the cars first touch;",
-    "< > a car beyond the side of the plot.",
+/// What the lane plots draw, for the help overlay (README lists the same).
+pub const PLOT_LEGEND: [&str; 11] = [
+    "# road edge   : lane line   . the other car's path",
+    "o your car now, r the other; * your start, + its start",
+    "1 2 3 4  both cars at 0.2 0.4 0.6 0.8 s (same digit, same",
+    "         instant); | / \\ - your path; ~ a step backwards",
+    "( )  the sides of a car's body: at the start, now, nearest",
+    "     the edge, and where the cars come closest",
+    "X your car where the cars first touch; x the other car then",
+    "< > ^ v  a car beyond a side, the top or the bottom",
+    "One vertical scale for every plot: top speed fills ~3/4.",
+    "Notes: touch 0.6s (time of contact), near miss, on edge /",
+    "over edge / off road (body / centre), reverses, stops.",
 ];
 
 fn draw_help(frame: &mut Frame, area: Rect) {
-    let r = centered(area, 60, (HELP.len() + PLOT_LEGEND.len()) as u16 + 6);
+    // The keys in two columns, so that the whole legend fits an 80x24 terminal.
+    let key_rows = HELP.len().div_ceil(2);
+    let r = centered(area, 78, (key_rows + PLOT_LEGEND.len()) as u16 + 5);
     frame.render_widget(Clear, r);
-    let mut lines = vec![
-        Line::raw("Which of the two trajectories, A or B, drives more"),
-        Line::raw("the way you want a car to drive?"),
-    ];
+    let mut lines = vec![Line::raw(
+        "Which of the two trajectories, A or B, drives more the way you want a car to drive?",
+    )];
     lines.extend(PLOT_LEGEND.iter().map(|l| Line::raw(*l)));
     lines.push(Line::raw(""));
-    for (k, what) in HELP {
-        lines.push(Line::raw(format!("  {k:<8} {what}")));
+    let key = |i: usize| {
+        HELP.get(i)
+            .map(|(k, what)| format!("{k:<7} {what}"))
+            .unwrap_or_default()
+    };
+    for row in 0..key_rows {
+        let (left, right) = (key(row), key(row + key_rows));
+        let left: String = left.chars().take(37).collect();
+        let right: String = right.chars().take(37).collect();
+        lines.push(Line::raw(format!("{left:<38}{right}")));
     }
     frame.render_widget(Paragraph::new(lines).block(block("help")), r);
 }
 
 fn draw_confirm_finish(app: &App, frame: &mut Frame, area: Rect) {
-    let r = centered(area, 56, 7);
+    let r = centered(area, 56, 9);
     frame.render_widget(Clear, r);
-    let answered = app.query.as_ref().map_or(0, |q| q.index - 1);
-    let lines = vec![
-        Line::raw(format!(
-            "Stop asking after {answered} of {} questions?",
-            app.total
-        )),
-        Line::raw("The ratings of the learned reward come next."),
-        Line::raw("y goes to the ratings, n keeps asking."),
-    ];
+    let asked = app.query.as_ref().map_or(0, |q| q.index - 1);
+    let informative = app.query.as_ref().map_or(0, |q| q.informative);
+    let mut lines = vec![Line::raw(format!(
+        "Stop asking after {asked} of {} questions?",
+        app.total
+    ))];
+    if informative == 0 {
+        lines.push(Line::styled(
+            "Warning: every answer so far is a skip, so nothing was learned: the ratings \
+             would judge a reward drawn from the prior.",
+            bold(app),
+        ));
+    } else {
+        lines.push(Line::raw("The ratings of the learned reward come next."));
+    }
+    lines.push(Line::raw("y goes to the ratings, n keeps asking."));
     frame.render_widget(
         Paragraph::new(lines)
             .wrap(Wrap { trim: false })

@@ -16,6 +16,8 @@ use std::thread::JoinHandle;
 pub struct QueryView {
     /// 1-based query number.
     pub index: usize,
+    /// Answers before this query that teach something (a skip does not).
+    pub informative: usize,
     /// The world the query is set in (names the features).
     pub world: WorldModel,
     pub query: Query,
@@ -76,6 +78,8 @@ pub enum Reply {
 /// The Likert phase as the screen gets it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LikertStart {
+    /// The world the items are driven in (names the features).
+    pub world: WorldModel,
     /// The items, in blinded order.
     pub items: Vec<LikertItem>,
     /// The ratings already given (a resumed session): the first items', in order.
@@ -163,6 +167,7 @@ impl EngineTask {
                 .map_err(|e| Reply::Failed(format!("cannot resume the ratings: {e}")))?;
             self.likert = plan.items.clone();
             return Ok(Reply::Likert(Box::new(LikertStart {
+                world: self.engine.config().world.model,
                 items: plan.items,
                 given: self.given.iter().map(|r| r.rating).collect(),
                 dropped: plan.dropped,
@@ -177,8 +182,14 @@ impl EngineTask {
             .map_err(journal_failed)?;
         let information_bits = self.engine.expect(&query).information_bits;
         let shown = query.trajectories(&self.engine.config().world);
+        let informative = self
+            .engine
+            .history()
+            .filter(|(_, a)| *a != crate::reward::Answer::Skip)
+            .count();
         Ok(Reply::Query(Box::new(QueryView {
             index,
+            informative,
             world: self.engine.config().world.model,
             other: shown.other,
             a: shown.a,
