@@ -15,6 +15,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod config;
+pub mod drive;
 pub mod elicit;
 pub mod experiment;
 pub mod input_error;

@@ -121,28 +121,31 @@ pub fn resolve(
         cfg.oracle.teacher_timeout_s = t;
     }
     if let Some(w) = &oracle.w_true {
-        let as_file = std::path::Path::new(w);
-        // As many weights as given (5 or 6): the count is checked against the world.
-        let (w, given) = if as_file.is_file() {
-            weights_from_export(as_file)
-        } else {
-            parse_weights(w).map(|v| (v, w.split(',').count()))
-        }
-        .map_err(|e| InputError::flag("--w-true", e))?;
-        let d = drivepref::world::WorldModel::parse(&cfg.world.model)
-            .map_or(given, |m| m.feature_count());
-        if given != d {
-            return Err(InputError::flag(
-                "--w-true",
-                format!(
-                    "needs {d} weights for world.model = \"{}\", got {given}",
-                    cfg.world.model
-                ),
-            ));
-        }
-        cfg.oracle.w_true = w[..given].to_vec();
+        cfg.oracle.w_true = weights_arg("--w-true", w, &cfg.world.model)?;
     }
     cfg.validate("command line", "")
+}
+
+/// Weights given to `flag` (`--w-true`, `drive --weights`): a file written by `drivepref export`
+/// (TOML or JSON), or comma-separated numbers; normalised, as many as the world `model` (a
+/// `world.model` name) has features.
+pub fn weights_arg(flag: &str, given: &str, model: &str) -> Result<Vec<f64>, InputError> {
+    let as_file = std::path::Path::new(given);
+    // As many weights as given (5 or 6): the count is checked against the world.
+    let (w, count) = if as_file.is_file() {
+        weights_from_export(as_file)
+    } else {
+        parse_weights(given).map(|v| (v, given.split(',').count()))
+    }
+    .map_err(|e| InputError::flag(flag, e))?;
+    let d = drivepref::world::WorldModel::parse(model).map_or(count, |m| m.feature_count());
+    if count != d {
+        return Err(InputError::flag(
+            flag,
+            format!("needs {d} weights for world.model = \"{model}\", got {count}"),
+        ));
+    }
+    Ok(w[..count].to_vec())
 }
 
 /// A session journal opened to be continued.
@@ -209,7 +212,9 @@ pub fn weights_from_export(
     let export: drivepref::session::export::Export = if text.trim_start().starts_with('{') {
         serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?
     } else {
-        toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?
+        toml::from_str(&text).map_err(|e| {
+            InputError::from_toml(&path.display().to_string(), &text, &e).to_string()
+        })?
     };
     drivepref::config::normalized(&export.w_true).map(|w| (w, export.w_true.len()))
 }
@@ -220,6 +225,14 @@ pub struct Opened {
     pub engine: drivepref::elicit::Elicitation,
     pub rebuilt: drivepref::session::replay::Rebuilt,
     pub journal: drivepref::session::Journal,
+}
+
+impl Opened {
+    /// The session holds no answers (nor reference answers): its posterior is the prior, whose
+    /// mean is sampling noise, not a learned reward.
+    pub fn learned_nothing(&self) -> bool {
+        self.engine.answers() == 0 && self.journal.header.reference.is_empty()
+    }
 }
 
 /// Read a journal, saying on stderr if a torn last line was ignored.

@@ -23,8 +23,7 @@ pub struct ExportArgs {
 
 pub fn run(args: &ExportArgs) -> Result<i32, CliError> {
     let s = open_readonly(&args.path)?;
-    if s.engine.answers() == 0 && s.journal.header.reference.is_empty() {
-        // The posterior is the prior: its mean is sampling noise, not a learned reward.
+    if s.learned_nothing() {
         eprintln!(
             "error: {}: the session holds no answers, so nothing was learned (no export)",
             args.path.display()

@@ -1,6 +1,7 @@
 //! Command-line parsing and the subcommands.
 
 mod common;
+mod drive_cmd;
 mod experiment_cmd;
 mod export_cmd;
 mod oracle_cmd;
@@ -51,6 +52,8 @@ enum Command {
         mut_arg("queries", |a| a.hide(true)),
     )]
     PlanCheck(plan_check_cmd::PlanCheckArgs),
+    /// Drive a learned (or given) reward in a scenario: drawn, or as JSON.
+    Drive(drive_cmd::DriveArgs),
 }
 
 /// Run the program; returns the exit code.
@@ -70,6 +73,7 @@ pub fn main() -> i32 {
         Some(Command::Replay(args)) => replay_cmd::run(&args),
         Some(Command::Export(args)) => export_cmd::run(&args),
         Some(Command::PlanCheck(args)) => plan_check_cmd::run(&args),
+        Some(Command::Drive(args)) => drive_cmd::run(&args),
         None => run_cmd::run(&run_cmd::RunArgs::default()),
     };
     match result {

@@ -9,6 +9,7 @@ pub mod explain;
 pub mod lane_plot;
 pub mod picture;
 pub mod replay;
+pub mod text;
 pub mod view;
 pub mod worker;
 
