@@ -30,6 +30,8 @@ fn commands(j: &str) -> Vec<Vec<String>> {
         vec!["replay", "--verify", j],
         vec!["oracle", "--preset", "paper", "--queries", "2"],
         vec!["plan-check", "--weights", "1"],
+        vec!["drive", "--session", j, "--scenario", "open-road"],
+        vec!["drive", "--session", j, "--scenario", "open-road", "--json"],
     ]
     .into_iter()
     .map(|c| c.into_iter().map(String::from).collect())
@@ -90,6 +92,7 @@ fn every_option_shows_its_default() {
         "replay",
         "export",
         "plan-check",
+        "drive",
     ] {
         let out = run(&[sub, "--help"]);
         assert!(out.status.success(), "{sub}: {}", stderr(&out));
