@@ -43,8 +43,8 @@ pub struct DriveArgs {
     /// same as the shipped config.toml: the road world).
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
-    /// Settings by name, over the config file: `paper` drives in the paper's world (default:
-    /// none, the config file's world).
+    /// Settings by name, over the config file, for --weights: `default` or `paper` (the
+    /// paper's world) (default: none, the config file's world).
     #[arg(long, value_name = "NAME")]
     preset: Option<String>,
 }
