@@ -635,6 +635,7 @@ impl Config {
                 method,
                 space: crate::query::QuerySpace::Trajectories,
                 seed: o.seed,
+                likert_visibility: crate::likert::Visibility::default(),
             },
             oracle: OracleConfig {
                 teacher,

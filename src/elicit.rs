@@ -25,6 +25,9 @@ pub struct EngineConfig {
     /// Trajectory pairs (always, outside the experiment's `--abstract` thought experiment).
     pub space: QuerySpace,
     pub seed: u64,
+    /// When a Likert perturbation counts as looking different (the journal's format decides
+    /// for a recorded session: `session::replay::header_config`).
+    pub likert_visibility: crate::likert::Visibility,
 }
 
 impl Default for EngineConfig {
@@ -51,6 +54,7 @@ impl EngineConfig {
             method: Method::Active,
             space: QuerySpace::Trajectories,
             seed: 1,
+            likert_visibility: crate::likert::Visibility::default(),
         }
     }
 }

@@ -24,6 +24,7 @@ pub mod optim;
 pub mod oracle;
 pub mod plan;
 pub mod plan_check;
+pub mod plot_frame;
 pub mod query;
 pub mod range;
 pub mod relative;

@@ -64,6 +64,47 @@ pub const MAX_DRAWS: usize = 30;
 /// visibly (measured: every w1 item of a 2-answer session stayed within 0.03).
 pub const DRAWS_PER_LEVEL: usize = 10;
 
+/// When a perturbed item counts as looking different from the scenario's other items.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Visibility {
+    /// Its trajectory comes [`VISIBLE_DISTANCE`] from w*'s somewhere (journal formats 1–3).
+    Distance,
+    /// That, and at some step your car is drawn in another cell of the smallest rating screen
+    /// ([`crate::plot_frame::LIKERT_REFERENCE_GRID`]) than in every item of its scenario so far
+    /// (w*'s, and for w2 also w1's): no two items of a scenario look the same (format 4 on).
+    #[default]
+    Cells,
+}
+
+impl Visibility {
+    /// The rule the Likert phase of a journal of `format` was built with.
+    pub fn for_format(format: u32) -> Self {
+        if format < 4 {
+            Visibility::Distance
+        } else {
+            Visibility::Cells
+        }
+    }
+
+    /// Whether `t` looks different from `base` (w*'s) and from every one of `shown`.
+    fn distinct(self, t: &Trajectory, base: &Trajectory, shown: &[&Trajectory]) -> bool {
+        if t.max_distance(base) < VISIBLE_DISTANCE {
+            return false;
+        }
+        match self {
+            Visibility::Distance => true,
+            Visibility::Cells => {
+                let range = crate::plot_frame::y_range(&[base]);
+                let grid = crate::plot_frame::LIKERT_REFERENCE_GRID;
+                let cells = crate::plot_frame::state_cells(t, range, grid);
+                shown
+                    .iter()
+                    .all(|s| crate::plot_frame::state_cells(s, range, grid) != cells)
+            }
+        }
+    }
+}
+
 /// The trajectory the car drives for `w` in `scenario` ([`plan_drive`]: the robust planner,
 /// many starts and the best kept, contact a hard limit in the road world): a learned reward is
 /// only as good as the trajectory it produces.
@@ -100,6 +141,7 @@ pub fn build_items(
     learned: &Weights,
     seed: u64,
     settings: &optim::Settings,
+    visibility: Visibility,
 ) -> LikertPlan {
     let mut rng = Stream::new(seed, Purpose::Likert, 0);
     let scale = norm(learned).max(1e-6);
@@ -117,6 +159,7 @@ pub fn build_items(
             human: base.clone(),
             other: other.clone(),
         });
+        let mut shown: Vec<Trajectory> = vec![base.clone()];
         for cond in [Condition::Slight, Condition::Large] {
             let mut visible = None;
             for draw in 0..MAX_DRAWS {
@@ -129,20 +172,24 @@ pub fn build_items(
                     }
                 });
                 let (u, t) = optimal_trajectory(world, bounds, sc, &w, settings);
-                if t.max_distance(&base) >= VISIBLE_DISTANCE {
+                let others: Vec<&Trajectory> = shown.iter().collect();
+                if visibility.distinct(&t, &base, &others) {
                     visible = Some((w, u, t));
                     break;
                 }
             }
             match visible {
-                Some((w, controls, t)) => items.push(LikertItem {
-                    scenario: sc.clone(),
-                    condition: cond,
-                    weights: w,
-                    controls,
-                    human: t,
-                    other: other.clone(),
-                }),
+                Some((w, controls, t)) => {
+                    shown.push(t.clone());
+                    items.push(LikertItem {
+                        scenario: sc.clone(),
+                        condition: cond,
+                        weights: w,
+                        controls,
+                        human: t,
+                        other: other.clone(),
+                    })
+                }
                 None => dropped.push((sc.name.clone(), cond)),
             }
         }
@@ -304,6 +351,7 @@ mod tests {
             &w,
             4,
             &optim::Settings::default(),
+            Visibility::Cells,
         );
         let items = &plan.items;
         assert_eq!(items.len() + plan.dropped.len(), 3 * scenarios.len());
@@ -399,7 +447,16 @@ mod tests {
             let w = w.map(|x| x / n);
             let scenarios = builtin_scenarios();
             let settings = crate::query::SynthesisConfig::default().planner;
-            let items = build_items(&world, &world.bounds(), &scenarios, &w, 7, &settings).items;
+            let items = build_items(
+                &world,
+                &world.bounds(),
+                &scenarios,
+                &w,
+                7,
+                &settings,
+                Visibility::Cells,
+            )
+            .items;
             for sc in &scenarios {
                 let reward = |c: Condition| {
                     let item = items

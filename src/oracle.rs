@@ -240,6 +240,7 @@ pub fn run_likert(
         &learned,
         cfg.seed,
         &cfg.synthesis.planner,
+        cfg.likert_visibility,
     );
     plan.check_given(given).map_err(RunError::Inconsistent)?;
     let items = &plan.items;

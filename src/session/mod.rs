@@ -18,7 +18,9 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// journal is read as the paper's world with single-start planning.
 /// 3: a `likert` event names its `item`, a rating can be taken back (`likert_undo`), and the
 /// `likert` phase event records its `scenarios`. Formats 1 and 2 are read as before.
-pub const FORMAT_VERSION: u32 = 3;
+/// 4: the Likert phase's perturbations differ from the scenario's other items in the cells
+/// they are drawn in (`likert::Visibility::Cells`); formats 1–3 are replanned by distance alone.
+pub const FORMAT_VERSION: u32 = 4;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

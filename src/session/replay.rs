@@ -32,8 +32,11 @@ pub fn header_config(source: &str, header: &Header) -> Result<ValidConfig, Input
     let mut cfg: Config = header.config.clone();
     cfg.upgrade_from_format(header.format);
     cfg.oracle.seed = header.seed;
-    cfg.validate(source, "")
-        .map_err(|e| InputError::new(source, format!("header config: {e}")).at_line(1))
+    let mut valid = cfg
+        .validate(source, "")
+        .map_err(|e| InputError::new(source, format!("header config: {e}")).at_line(1))?;
+    valid.engine.likert_visibility = crate::likert::Visibility::for_format(header.format);
+    Ok(valid)
 }
 
 /// Every comparison a session's posterior holds: its reference, then its answers (what
@@ -281,6 +284,7 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
                         &engine.samples().mean(),
                         c.seed,
                         &c.synthesis.planner,
+                        c.likert_visibility,
                     )
                 }));
             }

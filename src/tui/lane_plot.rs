@@ -14,28 +14,7 @@ use ratatui::symbols::Marker;
 use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Line as CanvasLine};
 
-/// Lateral extent shown: a little beyond the fences at ±0.26.
-pub const X_RANGE: (f64, f64) = (-0.30, 0.30);
-
-/// The vertical extent of every plot of a session (road units): the top speed 1 for the 1 s
-/// shown, a car length and margins. One scale for every question and rating, so the same speed
-/// covers the same rows everywhere; a car beyond the top or bottom is an arrow on that edge.
-pub const Y_SPAN: f64 = 1.35;
-/// How far below your car's start the plot begins.
-pub const Y_BELOW_START: f64 = 0.12;
-
-/// The y-range of a plot of your car's trajectories `humans` (the same start, or starts of one
-/// scenario): [`Y_SPAN`] tall, from [`Y_BELOW_START`] below the lowest start.
-pub fn y_range(humans: &[&Trajectory]) -> (f64, f64) {
-    let lo = humans
-        .iter()
-        .map(|t| t.states[0][1])
-        .fold(f64::INFINITY, f64::min);
-    if !lo.is_finite() {
-        return (0.0, Y_SPAN);
-    }
-    (lo - Y_BELOW_START, lo - Y_BELOW_START + Y_SPAN)
-}
+pub use crate::plot_frame::{X_RANGE, Y_BELOW_START, Y_SPAN, y_range};
 
 /// A lane plot of one option.
 #[derive(Clone, Debug)]
@@ -105,12 +84,10 @@ impl Grid {
         }
     }
     fn col(&self, x: f64) -> Option<usize> {
-        let c = (x - self.x.0) / (self.x.1 - self.x.0) * self.w as f64;
-        (c >= 0.0 && c < self.w as f64).then_some(c as usize)
+        crate::plot_frame::col(x, self.w)
     }
     fn row(&self, y: f64) -> Option<usize> {
-        let r = (self.y.1 - y) / (self.y.1 - self.y.0) * self.h as f64;
-        (r >= 0.0 && r < self.h as f64).then_some(r as usize)
+        crate::plot_frame::row(y, self.y, self.h)
     }
     fn put(&mut self, x: f64, y: f64, ch: char, ink: Ink) {
         if let (Some(c), Some(r)) = (self.col(x), self.row(y)) {

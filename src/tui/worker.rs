@@ -162,6 +162,7 @@ impl EngineTask {
                 &learned,
                 cfg.seed,
                 &cfg.synthesis.planner,
+                cfg.likert_visibility,
             );
             plan.check_given(&self.given)
                 .map_err(|e| Reply::Failed(format!("cannot resume the ratings: {e}")))?;
