@@ -25,6 +25,41 @@ pub struct Rebuilt {
     pub likert_scenarios: Option<Vec<NamedScenario>>,
     /// True if an `end` event closes the journal.
     pub ended: bool,
+    /// The line of each rating of `likert`.
+    pub likert_lines: Vec<usize>,
+    /// The line of the `end` event, if any.
+    pub end_line: Option<usize>,
+}
+
+/// The largest magnitude of a recorded Likert weight. A rating's weights are w* (inside the
+/// unit ball) or w* plus noise of sd at most 4‖w*‖ (the noise doubled twice): a few units at
+/// most. Beyond this bound a weight is not one drivepref wrote, and planning for it (1e308
+/// overflows every reward) need not finish.
+pub const LIKERT_WEIGHT_MAX: f64 = 1000.0;
+
+/// Whether recorded Likert weights are finite and within [`LIKERT_WEIGHT_MAX`]; else what is
+/// wrong. The replay viewer plans only for weights that pass.
+pub fn check_likert_weights(w: &Weights) -> Result<(), String> {
+    match w
+        .iter()
+        .find(|x| !(x.is_finite() && x.abs() <= LIKERT_WEIGHT_MAX))
+    {
+        Some(x) => Err(format!(
+            "weight {x} is outside [-{LIKERT_WEIGHT_MAX}, {LIKERT_WEIGHT_MAX}]"
+        )),
+        None => Ok(()),
+    }
+}
+
+impl Rebuilt {
+    /// The answers of `history`: A, B or equal. A skip is kept as a query but is not an answer
+    /// (it leaves the posterior as it was).
+    pub fn answers(&self) -> usize {
+        self.history
+            .iter()
+            .filter(|(_, a)| *a != Answer::Skip)
+            .count()
+    }
 }
 
 /// The checked config of a journal's header.
@@ -69,9 +104,27 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
         likert_begun: false,
         likert_scenarios: None,
         ended: false,
+        likert_lines: Vec::new(),
+        end_line: None,
     };
+    let format = journal.header.format;
+    // An oracle run rates in the built-in scenarios (`oracle --likert`, and the experiment's
+    // reference); a TUI session in those or in `run --scenarios DIR`'s, which the header does not
+    // record (they are range-checked below).
+    let run_scenarios =
+        (journal.header.mode == "oracle").then(crate::world::scenario_file::builtin_scenarios);
     for (line, ev) in &journal.events {
         let err = |m: String| InputError::new(source, m).at_line(*line);
+        if let Some(end) = r.end_line {
+            // Nothing follows the end: neither `oracle --resume` nor `resume` continues an
+            // ended session, and the TUI records its summary before its end.
+            return Err(err(format!(
+                "an event after the session's end (line {end})"
+            )));
+        }
+        // The ratings of a phase that records its scenarios are its last events: its resume
+        // never goes back to the questions.
+        let after_ratings = r.likert_begun && r.likert_scenarios.is_some();
         match ev {
             Event::Query(q) => {
                 if r.likert_begun && r.likert_scenarios.is_none() {
@@ -79,12 +132,19 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                     // and begin the ratings again; the ratings of the abandoned phase are void.
                     r.likert_begun = false;
                     r.likert.clear();
+                    r.likert_lines.clear();
                 }
                 if q.index != r.history.len() + 1 {
                     return Err(err(format!(
                         "query {} shown after {} answers",
                         q.index,
                         r.history.len()
+                    )));
+                }
+                if after_ratings {
+                    return Err(err(format!(
+                        "query {} shown after the Likert phase began",
+                        q.index
                     )));
                 }
                 r.pending = Some(q.query.clone());
@@ -95,6 +155,9 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                 posterior_mean,
                 ..
             } => {
+                if after_ratings {
+                    return Err(err(format!("answer {index} after the Likert phase began")));
+                }
                 let q = r
                     .pending
                     .take()
@@ -109,6 +172,11 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                 r.means.push(*posterior_mean);
             }
             Event::Undo { index } => {
+                if after_ratings {
+                    return Err(err(format!(
+                        "undo of answer {index} after the Likert phase began"
+                    )));
+                }
                 if *index != r.history.len() || r.history.is_empty() {
                     return Err(err(format!(
                         "undo of answer {index} with {} given",
@@ -125,7 +193,25 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                     return Err(err("a Likert rating before the Likert phase".into()));
                 }
                 l.check_position(number).map_err(err)?;
+                if crate::likert::Condition::parse(&l.condition).is_none() {
+                    return Err(err(format!(
+                        "Likert rating {number} has condition `{}`, not w*, w1 or w2",
+                        l.condition
+                    )));
+                }
+                let known = r.likert_scenarios.as_ref().or(run_scenarios.as_ref());
+                if let Some(known) = known
+                    && !known.iter().any(|s| s.name == l.scenario)
+                {
+                    return Err(err(format!(
+                        "Likert rating {number} is in scenario `{}`, not one of the phase's",
+                        l.scenario
+                    )));
+                }
+                check_likert_weights(&l.weights)
+                    .map_err(|m| err(format!("Likert rating {number}: {m}")))?;
                 r.likert.push(l.clone());
+                r.likert_lines.push(*line);
             }
             Event::LikertUndo { item } => {
                 if *item != r.likert.len() || r.likert.is_empty() {
@@ -135,8 +221,35 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                     )));
                 }
                 r.likert.pop();
+                r.likert_lines.pop();
             }
             Event::Phase { phase, scenarios } => {
+                if !["likert", "summary"].contains(&phase.as_str()) {
+                    return Err(err(format!("phase `{phase}`: expected likert or summary")));
+                }
+                if phase != "likert" && scenarios.is_some() {
+                    return Err(err(format!("the `{phase}` phase records scenarios")));
+                }
+                if phase == "likert" && format >= 3 {
+                    if scenarios.is_none() {
+                        return Err(err(format!(
+                            "the `likert` phase records no scenarios (format {format} \
+                             journals record the scenarios its items are planned in)"
+                        )));
+                    }
+                    if r.likert_begun {
+                        return Err(err("a second `likert` phase".into()));
+                    }
+                }
+                if let (Some(recorded), Some(run)) = (scenarios, &run_scenarios)
+                    && !same_scenarios(recorded, run)
+                {
+                    return Err(err(
+                        "the Likert phase's scenarios are not the built-in ones an oracle run \
+                         rates in"
+                            .into(),
+                    ));
+                }
                 if let Some(recorded) = scenarios {
                     for sc in recorded {
                         crate::world::scenario_file::check_scenario(sc).map_err(|m| {
@@ -147,16 +260,108 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                 if phase == "likert" && r.likert_begun && r.likert_scenarios.is_none() {
                     // A format-2 journal's resume began the ratings again from the first item.
                     r.likert.clear();
+                    r.likert_lines.clear();
                 }
                 if phase == "likert" && !r.likert_begun {
                     r.likert_begun = true;
                     r.likert_scenarios = scenarios.clone();
                 }
             }
-            Event::End { .. } => r.ended = true,
+            Event::End { answers } => {
+                if *answers != r.history.len() {
+                    return Err(err(format!(
+                        "the end counts {answers} answers, the journal holds {}",
+                        r.history.len()
+                    )));
+                }
+                r.ended = true;
+                r.end_line = Some(*line);
+            }
         }
     }
     Ok(r)
+}
+
+/// A journal read as `export` and `replay --verify` both read it: its header's config, its
+/// events folded by [`rebuild`], the posterior they hold and, when its Likert phase recorded
+/// its scenarios, the phase's items rebuilt and every rating checked against them (the items,
+/// in order; all of them when the session ended). What `export` counts is what this accepts.
+pub struct Checked {
+    pub config: ValidConfig,
+    pub rebuilt: Rebuilt,
+    pub engine: Elicitation,
+    /// The Likert phase's items (None: not begun, or a journal that predates recorded
+    /// scenarios).
+    pub likert_plan: Option<crate::likert::LikertPlan>,
+}
+
+/// Read a journal as export and verify do ([`Checked`]); the first fault is an error naming the
+/// line.
+pub fn read_checked(source: &str, journal: &Journal) -> Result<Checked, InputError> {
+    let config = header_config(source, &journal.header)?;
+    let rebuilt = rebuild(source, journal)?;
+    let engine = Elicitation::with_reference_and_history(
+        config.engine.clone(),
+        &reference_of(&journal.header),
+        &rebuilt.history,
+    );
+    let likert_plan = rebuilt.likert_scenarios.as_ref().map(|sc| {
+        let c = engine.config();
+        crate::likert::build_items(
+            &c.world,
+            &c.bounds,
+            sc,
+            &engine.samples().mean(),
+            c.seed,
+            &c.synthesis.planner,
+        )
+    });
+    if let Some(plan) = &likert_plan {
+        let n = plan.items.len();
+        for (i, (rec, line)) in rebuilt.likert.iter().zip(&rebuilt.likert_lines).enumerate() {
+            match plan.items.get(i) {
+                Some(item) => item.check_record(i, rec),
+                None => Err(format!("Likert rating {} for {n} items", i + 1)),
+            }
+            .map_err(|m| InputError::new(source, m).at_line(*line))?;
+        }
+        if let Some(end) = rebuilt.end_line
+            && rebuilt.likert.len() < n
+        {
+            return Err(InputError::new(
+                source,
+                format!(
+                    "the session ends with {} of its {n} Likert items rated",
+                    rebuilt.likert.len()
+                ),
+            )
+            .at_line(end));
+        }
+    }
+    Ok(Checked {
+        config,
+        rebuilt,
+        engine,
+        likert_plan,
+    })
+}
+
+/// Whether recorded scenarios are `expected` (names, descriptions, and every number within
+/// [`close`]'s tolerance).
+fn same_scenarios(recorded: &[NamedScenario], expected: &[NamedScenario]) -> bool {
+    let numbers = |s: &NamedScenario| -> Vec<f64> {
+        let sc = &s.scenario;
+        let mut v: Vec<f64> = sc.human_start.to_vec();
+        v.extend(sc.other_start);
+        v.extend(sc.other_controls.iter().flatten());
+        v
+    };
+    recorded.len() == expected.len()
+        && recorded.iter().zip(expected).all(|(a, b)| {
+            a.name == b.name
+                && a.description == b.description
+                && close_all(&numbers(a), &numbers(b))
+        })
 }
 
 /// Relative closeness of two recorded numbers (JSON round-trips f64 exactly; the tolerance
@@ -178,9 +383,10 @@ fn close_all(a: &[f64], b: &[f64]) -> bool {
 /// number of events checked.
 pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), InputError> {
     let cfg = header_config(source, &journal.header)?;
-    if let Err(e) = rebuild(source, journal) {
-        return Ok((vec![e.to_string()], journal.events.len()));
-    }
+    let checked = match read_checked(source, journal) {
+        Ok(c) => c,
+        Err(e) => return Ok((vec![e.to_string()], journal.events.len())),
+    };
     let w_true: Weights = cfg.oracle.w_true;
     let mut engine = Elicitation::with_reference_and_history(
         cfg.engine.clone(),
@@ -271,18 +477,10 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
             } if phase == "likert" && likert.is_some() => {
                 rated = 0;
             }
+            // The items `read_checked` rebuilt from the final posterior, which is this one: no
+            // answer follows a phase that records its scenarios.
             Event::Phase { phase, scenarios } if phase == "likert" && likert.is_none() => {
-                likert = Some(scenarios.as_ref().map(|sc| {
-                    let c = engine.config();
-                    crate::likert::build_items(
-                        &c.world,
-                        &c.bounds,
-                        sc,
-                        &engine.samples().mean(),
-                        c.seed,
-                        &c.synthesis.planner,
-                    )
-                }));
+                likert = Some(scenarios.as_ref().and(checked.likert_plan.clone()));
             }
             Event::Likert(rec) => {
                 if let Some(Some(plan)) = &likert {

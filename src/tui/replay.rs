@@ -105,6 +105,13 @@ impl ReplayView {
                     ) else {
                         continue;
                     };
+                    // Planning is bounded by the header's (range-checked) iteration limits only
+                    // for bounded weights: a weight such as 1e308 overflows every reward and the
+                    // planner's line search need not end. `replay` refuses such a journal before
+                    // it opens the viewer; the viewer itself never plans for one either.
+                    if crate::session::replay::check_likert_weights(&rec.weights).is_err() {
+                        continue;
+                    }
                     let (controls, human) =
                         crate::likert::optimal_trajectory(world, bounds, sc, &rec.weights, planner);
                     ratings.push(ReplayRating {
