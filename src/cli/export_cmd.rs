@@ -1,8 +1,9 @@
 //! `drivepref export PATH [--format toml|json]`: what a session learned.
 
 use super::CliError;
-use super::common::open_readonly;
+use super::common::read_journal_reporting;
 use clap::{Args, ValueEnum};
+use drivepref::reward::Answer;
 use drivepref::session::export::Export;
 use std::path::PathBuf;
 
@@ -22,18 +23,29 @@ pub struct ExportArgs {
 }
 
 pub fn run(args: &ExportArgs) -> Result<i32, CliError> {
-    let s = open_readonly(&args.path)?;
-    if s.engine.answers() == 0 && s.journal.header.reference.is_empty() {
+    let shown = args.path.display().to_string();
+    let journal = read_journal_reporting(&args.path)?;
+    // The same reading as `replay --verify`: what it rejects is not exported.
+    let s = drivepref::session::replay::read_checked(&shown, &journal)?;
+    // A skip is kept as a query but is not an answer: it leaves the posterior as it was.
+    let answers = s.rebuilt.answers();
+    let reference = journal
+        .header
+        .reference
+        .iter()
+        .filter(|(_, a)| *a != Answer::Skip)
+        .count();
+    if answers == 0 && reference == 0 {
         // The posterior is the prior: its mean is sampling noise, not a learned reward.
         eprintln!(
-            "error: {}: the session holds no answers, so nothing was learned (no export)",
-            args.path.display()
+            "error: {shown}: the session holds no answers (skips are not answers), so nothing \
+             was learned (no export)"
         );
         return Ok(1);
     }
     let export = Export::new(
         s.config.engine.world.model,
-        s.engine.answers(),
+        answers,
         s.engine.samples(),
         &s.rebuilt.likert,
     );

@@ -52,10 +52,17 @@ fn print_text(
     n: usize,
 ) -> Result<(), CliError> {
     let h = &journal.header;
+    // A skip is not an answer; the skips are named when there are any.
+    let skipped = r.history.len() - r.answers();
+    let skips = if skipped > 0 {
+        format!(" ({skipped} skipped)")
+    } else {
+        String::new()
+    };
     super::out!(
-        "{} session, {} answers, seed {}, method {}, started {}",
+        "{} session, {} answers{skips}, seed {}, method {}, started {}",
         h.mode,
-        r.history.len(),
+        r.answers(),
         h.seed,
         h.config.oracle.method,
         h.created

@@ -28,7 +28,7 @@ pub struct LikertSummary {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Export {
     pub schema: String,
-    /// Answers the posterior holds (reference answers excluded).
+    /// Answers the posterior holds: A, B or equal (skips and reference answers excluded).
     pub answers: usize,
     /// E[w] normalised to unit length, in the paper's order: usable as `--w-true FILE` or as
     /// `[oracle] w_true` in a config.
