@@ -84,8 +84,16 @@ pub struct Summary {
     pub relative_reward: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relative_reward_min: Option<f64>,
-    pub median_ms: f64,
-    pub p95_ms: f64,
+    /// Scenarios where the relative reward after the last answer is undefined (absent if none).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub relative_undefined: usize,
+    /// Median and 95th percentile of the milliseconds per query of the queries this run made
+    /// (a resumed run's own, not the journal's); None (absent in text and JSON) when it made
+    /// none, e.g. a resume inside the Likert phase.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub median_ms: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p95_ms: Option<f64>,
     /// The posterior mean E[w] after the last answer (normalised), the learned w*.
     #[serde(with = "crate::reward::wire")]
     pub w_mean: Weights,
@@ -282,6 +290,10 @@ pub fn run_likert(
     })
 }
 
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
 fn summarize(
     engine: &Elicitation,
     w_true: &Weights,
@@ -292,10 +304,11 @@ fn summarize(
         method: engine.config().method.name().to_string(),
         queries: engine.answers(),
         m: engine.alignment(w_true),
-        relative_reward: relative.as_ref().map(|r| r.mean),
-        relative_reward_min: relative.as_ref().map(|r| r.min),
-        median_ms: median(times),
-        p95_ms: quantile(times, 0.95),
+        relative_reward: relative.as_ref().and_then(|r| r.mean),
+        relative_reward_min: relative.as_ref().and_then(|r| r.min),
+        relative_undefined: relative.as_ref().map_or(0, |r| r.undefined),
+        median_ms: (!times.is_empty()).then(|| median(times)),
+        p95_ms: (!times.is_empty()).then(|| quantile(times, 0.95)),
         w_mean: {
             let w = engine.samples().mean();
             let n = crate::reward::norm(&w);

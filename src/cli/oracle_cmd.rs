@@ -96,6 +96,17 @@ fn print_rating(
     out.flush()
 }
 
+/// `rel=0.999 rel_min=0.998`, `rel=undefined rel_min=undefined` where it is defined in no
+/// scenario, and ` rel_undefined=K` when it is undefined in K of them.
+fn relative_text(mean: Option<f64>, min: Option<f64>, undefined: usize) -> String {
+    let shown = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.3}"));
+    let mut text = format!("rel={} rel_min={}", shown(mean), shown(min));
+    if undefined > 0 {
+        text.push_str(&format!(" rel_undefined={undefined}"));
+    }
+    text
+}
+
 fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::Result<()> {
     if json {
         let mut line = json!({"query": step.query, "m": step.m, "answer": step.answer.letter(),
@@ -104,15 +115,19 @@ fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::R
                "information_bits": step.information_bits,
                "answer_probability": step.answer_probability});
         if let Some(r) = &step.relative_reward {
+            // null where it is undefined in every scenario.
             line["relative_reward"] = json!(r.mean);
             line["relative_reward_min"] = json!(r.min);
+            if r.undefined > 0 {
+                line["relative_undefined"] = json!(r.undefined);
+            }
         }
         writeln!(out, "{line}")?;
     } else {
         let relative = step
             .relative_reward
             .as_ref()
-            .map(|r| format!("  rel={:.3} rel_min={:.3}", r.mean, r.min))
+            .map(|r| format!("  {}", relative_text(r.mean, r.min, r.undefined)))
             .unwrap_or_default();
         writeln!(
             out,
@@ -245,14 +260,27 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         }
         writeln!(out, "{line}")
     } else {
-        let relative = match (summary.relative_reward, summary.relative_reward_min) {
-            (Some(mean), Some(min)) => format!(" rel={mean:.3} rel_min={min:.3}"),
+        let relative = if summary.relative_reward.is_some() || summary.relative_undefined > 0 {
+            format!(
+                " {}",
+                relative_text(
+                    summary.relative_reward,
+                    summary.relative_reward_min,
+                    summary.relative_undefined
+                )
+            )
+        } else {
+            String::new()
+        };
+        // A run that made no query (a resume inside the Likert phase) has no timings to show.
+        let timings = match (summary.median_ms, summary.p95_ms) {
+            (Some(median), Some(p95)) => format!(" median_ms={median:.1} p95_ms={p95:.1}"),
             _ => String::new(),
         };
         writeln!(
             out,
-            "final: method={} queries={} m={:.4}{relative} median_ms={:.1} p95_ms={:.1}",
-            summary.method, summary.queries, summary.m, summary.median_ms, summary.p95_ms
+            "final: method={} queries={} m={:.4}{relative}{timings}",
+            summary.method, summary.queries, summary.m
         )
         .and_then(|_| match &likert {
             Some(l) => writeln!(out, "{}", l.line()),

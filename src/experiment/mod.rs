@@ -267,7 +267,12 @@ fn run_one(
         |step: &oracle::StepReport, _| {
             m.push(step.m);
             ms.push(step.ms);
-            relative.push(step.relative_reward.as_ref().map(|r| (r.mean, r.min)));
+            // Undefined in every scenario: not measured, as far as the curves go.
+            relative.push(
+                step.relative_reward
+                    .as_ref()
+                    .and_then(|r| Some((r.mean?, r.min?))),
+            );
             let ideal = crate::teacher::ideal_answer(&a.w_true, &step.psi);
             disagreements += usize::from(step.answer != ideal);
             on_answer();
