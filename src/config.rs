@@ -383,6 +383,22 @@ impl Config {
         }
     }
 
+    /// The compiled-in defaults of the program that wrote journal format `format`: what a key
+    /// its header's config leaves out meant then. Format 1 (before the road world, git
+    /// cacb60b^): the paper's world and w_true, single-start planning, the logistic model with
+    /// β = 30 and a 10 % lapse. Formats 2 and 3: today's.
+    pub fn defaults_of_format(format: u32) -> Config {
+        let mut cfg = Config::default();
+        if format < 2 {
+            cfg.world.model = WorldModel::Paper.name().into();
+            cfg.posterior.beta = 30.0;
+            cfg.posterior.lapse = 0.1;
+            cfg.synthesis.robust_starts = false;
+            cfg.oracle.w_true = crate::reward::wire::shown(&PAPER_W_TRUE).to_vec();
+        }
+        cfg
+    }
+
     /// Read and parse a config file (not yet checked).
     pub fn load(path: &Path) -> Result<(Config, String), InputError> {
         let shown = path.display().to_string();

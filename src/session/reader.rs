@@ -91,6 +91,19 @@ pub fn parse_journal(source: &str, bytes: &[u8]) -> Result<Journal, InputError> 
                      ({FORMAT_VERSION}); use a newer drivepref"
                 )));
             }
+            // A key the header's config leaves out means the default of the program that wrote
+            // it, not today's.
+            let mut value = value;
+            let format = u32::try_from(format).unwrap_or(0);
+            if let Some(cfg) = value.get_mut("config")
+                && cfg.is_object()
+                && let Ok(defaults) =
+                    serde_json::to_value(crate::config::Config::defaults_of_format(format))
+            {
+                let given = std::mem::take(cfg);
+                *cfg = defaults;
+                merge_json(cfg, given);
+            }
             let h: Header = serde_json::from_value(value)
                 .map_err(|e| err(format!("bad session header: {e}")))?;
             header = Some(h);
@@ -111,4 +124,21 @@ pub fn parse_journal(source: &str, bytes: &[u8]) -> Result<Journal, InputError> 
         valid_len,
         header_unterminated,
     })
+}
+
+/// Lay `over` onto `base`: objects key by key (recursively), anything else replaced.
+fn merge_json(base: &mut serde_json::Value, over: serde_json::Value) {
+    match (base, over) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(slot) => merge_json(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (slot, v) => *slot = v,
+    }
 }
