@@ -123,22 +123,27 @@ pub fn resolve(
     if let Some(w) = &oracle.w_true {
         let as_file = std::path::Path::new(w);
         // As many weights as given (5 or 6): the count is checked against the world.
-        let (w, given) = if as_file.is_file() {
-            weights_from_export(as_file)
+        // Errors in a file name the file; errors in the flag's own numbers name the flag.
+        let from_file = as_file.is_file();
+        let (w, given) = if from_file {
+            weights_from_export(as_file)?
         } else {
-            parse_weights(w).map(|v| (v, w.split(',').count()))
-        }
-        .map_err(|e| InputError::flag("--w-true", e))?;
+            parse_weights(w)
+                .map(|v| (v, w.split(',').count()))
+                .map_err(|e| InputError::flag("--w-true", e))?
+        };
         let d = drivepref::world::WorldModel::parse(&cfg.world.model)
             .map_or(given, |m| m.feature_count());
         if given != d {
-            return Err(InputError::flag(
-                "--w-true",
-                format!(
-                    "needs {d} weights for world.model = \"{}\", got {given}",
-                    cfg.world.model
-                ),
-            ));
+            let message = format!(
+                "needs {d} weights for world.model = \"{}\", got {given}",
+                cfg.world.model
+            );
+            return Err(if from_file {
+                InputError::new(as_file.display().to_string(), message).with_key("w_true")
+            } else {
+                InputError::flag("--w-true", message)
+            });
         }
         cfg.oracle.w_true = w[..given].to_vec();
     }
@@ -200,18 +205,52 @@ pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, In
 }
 
 /// `--w-true` given as a file written by `drivepref export` (TOML or JSON): the weights and how
-/// many the file holds.
+/// many the file holds. Every error names the file (and the `w_true` line where it is known);
+/// an export of another schema than this program writes is refused.
 pub fn weights_from_export(
     path: &std::path::Path,
-) -> Result<(drivepref::reward::Weights, usize), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let export: drivepref::session::export::Export = if text.trim_start().starts_with('{') {
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?
+) -> Result<(drivepref::reward::Weights, usize), InputError> {
+    use drivepref::session::export::{EXPORT_SCHEMA, Export};
+    let shown = path.display().to_string();
+    let text = drivepref::input_error::read_regular_text(path)?;
+    let json = text.trim_start().starts_with('{');
+    let export: Export = if json {
+        serde_json::from_str(&text)
+            .map_err(|e| InputError::new(&shown, e.to_string()).at_line(e.line()))?
     } else {
-        toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?
+        toml::from_str(&text).map_err(|e| InputError::from_toml(&shown, &text, &e))?
     };
-    drivepref::config::normalized(&export.w_true).map(|w| (w, export.w_true.len()))
+    // The line of a top-level key, in either form.
+    let at = |key: &str, e: InputError| {
+        let line = if json {
+            let quoted = format!("\"{key}\"");
+            text.lines()
+                .position(|l| l.contains(&quoted))
+                .map(|i| i + 1)
+        } else {
+            drivepref::input_error::line_of_key(&text, "", key)
+        };
+        let e = e.with_key(key);
+        match line {
+            Some(l) => e.at_line(l),
+            None => e,
+        }
+    };
+    if export.schema != EXPORT_SCHEMA {
+        return Err(at(
+            "schema",
+            InputError::new(
+                &shown,
+                format!(
+                    "`{}` is not an export this drivepref reads (expected `{EXPORT_SCHEMA}`)",
+                    export.schema
+                ),
+            ),
+        ));
+    }
+    drivepref::config::normalized(&export.w_true)
+        .map(|w| (w, export.w_true.len()))
+        .map_err(|m| at("w_true", InputError::new(&shown, m)))
 }
 
 /// A journal read and rebuilt (not opened for writing).

@@ -49,7 +49,9 @@ struct OtherCar {
     y: f64,
     heading_deg: f64,
     speed: f64,
-    controls: Vec<[f64; 2]>,
+    /// Read as lists of any length and checked: `[f64; 2]` took the first two numbers of a
+    /// longer list and dropped the rest.
+    controls: Vec<Vec<f64>>,
 }
 
 fn start_state(c: &CarStart) -> State<f64> {
@@ -166,8 +168,25 @@ pub fn parse_scenario(source: &str, text: &str) -> Result<NamedScenario, InputEr
             ),
         ));
     }
-    controls_in_box(&file.other.controls).map_err(|m| err("other", "controls", m))?;
-    let other_controls: [Control<f64>; HORIZON] = std::array::from_fn(|t| file.other.controls[t]);
+    let mut pairs: Vec<[f64; 2]> = Vec::with_capacity(HORIZON);
+    for (t, c) in file.other.controls.iter().enumerate() {
+        match c.as_slice() {
+            [steer, accel] => pairs.push([*steer, *accel]),
+            _ => {
+                return Err(err(
+                    "other",
+                    "controls",
+                    format!(
+                        "control {} has {} numbers; each is one [steer, accel] pair",
+                        t + 1,
+                        c.len()
+                    ),
+                ));
+            }
+        }
+    }
+    controls_in_box(&pairs).map_err(|m| err("other", "controls", m))?;
+    let other_controls: [Control<f64>; HORIZON] = std::array::from_fn(|t| pairs[t]);
     Ok(NamedScenario {
         name: file.name,
         description: file.description,
