@@ -25,8 +25,19 @@ pub struct ExportArgs {
 pub fn run(args: &ExportArgs) -> Result<i32, CliError> {
     let shown = args.path.display().to_string();
     let journal = read_journal_reporting(&args.path)?;
-    // The same reading as `replay --verify`: what it rejects is not exported.
-    let s = drivepref::session::replay::read_checked(&shown, &journal)?;
+    // The whole of `replay --verify`: a journal it rejects is not exported (exit 2, its first
+    // mismatch named), so nothing export counts is something verify rejects.
+    let (mismatches, _, checked) = drivepref::session::replay::verify_reading(&shown, &journal)?;
+    let s = match (mismatches.first(), checked) {
+        (None, Some(s)) => s,
+        (first, _) => {
+            eprintln!(
+                "error: {} (replay --verify rejects this journal; nothing exported)",
+                first.map_or("the journal does not verify", String::as_str)
+            );
+            return Ok(2);
+        }
+    };
     // A skip is kept as a query but is not an answer: it leaves the posterior as it was.
     let answers = s.rebuilt.answers();
     let reference = journal

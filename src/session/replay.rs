@@ -382,10 +382,19 @@ fn close_all(a: &[f64], b: &[f64]) -> bool {
 /// Returns the mismatches (empty: verified; a structural fault is the only one reported) and the
 /// number of events checked.
 pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), InputError> {
+    verify_reading(source, journal).map(|(m, n, _)| (m, n))
+}
+
+/// [`verify`], and the journal as [`read_checked`] read it when its structure holds: what
+/// `export` exports, so that nothing it counts is something verify rejects.
+pub fn verify_reading(
+    source: &str,
+    journal: &Journal,
+) -> Result<(Vec<String>, usize, Option<Checked>), InputError> {
     let cfg = header_config(source, &journal.header)?;
     let checked = match read_checked(source, journal) {
         Ok(c) => c,
-        Err(e) => return Ok((vec![e.to_string()], journal.events.len())),
+        Err(e) => return Ok((vec![e.to_string()], journal.events.len(), None)),
     };
     let w_true: Weights = cfg.oracle.w_true;
     let mut engine = Elicitation::with_reference_and_history(
@@ -502,5 +511,5 @@ pub fn verify(source: &str, journal: &Journal) -> Result<(Vec<String>, usize), I
             Event::Phase { .. } | Event::End { .. } => {}
         }
     }
-    Ok((mismatches, journal.events.len()))
+    Ok((mismatches, journal.events.len(), Some(checked)))
 }
