@@ -241,6 +241,13 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                         return Err(err("a second `likert` phase".into()));
                     }
                 }
+                if let Some(recorded) = scenarios {
+                    for sc in recorded {
+                        crate::world::scenario_file::check_scenario(sc).map_err(|m| {
+                            err(format!("the Likert phase's scenario `{}`: {m}", sc.name))
+                        })?;
+                    }
+                }
                 if let (Some(recorded), Some(run)) = (scenarios, &run_scenarios)
                     && !same_scenarios(recorded, run)
                 {
@@ -249,13 +256,6 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
                          rates in"
                             .into(),
                     ));
-                }
-                if let Some(recorded) = scenarios {
-                    for sc in recorded {
-                        crate::world::scenario_file::check_scenario(sc).map_err(|m| {
-                            err(format!("the Likert phase's scenario `{}`: {m}", sc.name))
-                        })?;
-                    }
                 }
                 if phase == "likert" && r.likert_begun && r.likert_scenarios.is_none() {
                     // A format-2 journal's resume began the ratings again from the first item.
