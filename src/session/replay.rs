@@ -374,9 +374,11 @@ fn close_all(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| close(*x, *y))
 }
 
-/// Check a journal: its structure (every answer follows the query it answers, indexes are
-/// consecutive, an undo names the last answer or rating, ratings are on the 1–7 scale and come
-/// after the Likert phase begins, nothing is asked after it), then every recorded value that is a
+/// Check a journal: its structure as [`read_checked`] reads it (every answer follows the query
+/// it answers, indexes are consecutive, an undo names the last answer or rating, ratings are on
+/// the 1–7 scale and come after the Likert phase begins, nothing is asked after it, nothing
+/// follows `end`, the phase's scenarios, conditions and weights, every item rated before
+/// `end`), then every recorded value that is a
 /// function of the header and the answers: each query, posterior mean and m, and each Likert
 /// item's scenario, condition and weights, replanned from the scenarios the phase recorded.
 /// Returns the mismatches (empty: verified; a structural fault is the only one reported) and the
