@@ -47,6 +47,22 @@ fn the_viewer_shows_queries_and_ratings_as_they_were_shown() {
     );
     // The live screen's panes: the legend and the note line under each plot.
     assert_eq!(q.matches("o you r other").count(), 2, "{q}");
+    // Time steps as on the live screens: <- goes back a step, space plays from the start.
+    use ratatui::crossterm::event::{KeyCode, KeyModifiers};
+    assert!(q.contains("t=1.0s"), "{q}");
+    assert!(view.on_key(KeyCode::Left, KeyModifiers::NONE));
+    assert!(screen(&view, 80, 24).contains("t=0.8s"));
+    assert!(view.on_key(KeyCode::Right, KeyModifiers::NONE));
+    assert!(view.on_key(KeyCode::Char(' '), KeyModifiers::NONE));
+    assert_eq!((view.step, view.playing), (0, true));
+    view.tick();
+    assert!(screen(&view, 80, 24).contains("t=0.2s"));
+    // n and p go through the queries, each shown whole.
+    assert!(view.on_key(KeyCode::Char('n'), KeyModifiers::NONE));
+    assert_eq!((view.current, view.step), (1, 5));
+    assert!(screen(&view, 80, 24).contains("query 2 of 3"));
+    assert!(view.on_key(KeyCode::Char('p'), KeyModifiers::NONE));
+    assert!(!view.on_key(KeyCode::Char('q'), KeyModifiers::NONE));
     // Each rating, replanned for its recorded weights, in the Likert screen's layout.
     view.current = 3;
     let r = screen(&view, 80, 24);

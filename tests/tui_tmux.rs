@@ -358,3 +358,46 @@ fn quit_works_while_the_engine_is_busy() {
     }
     drop(guard);
 }
+
+/// `s` then `f`: the finish dialog warns that nothing was learned; the journal of only a skip
+/// exports nothing ("nothing was learned", exit 1). `u` after an answer says it was undone.
+#[test]
+fn finishing_after_only_a_skip_warns_and_exports_nothing() {
+    if !has_tmux() {
+        return;
+    }
+    let dir = temp_dir("tmux-skip");
+    let journal = dir.join("s.jsonl");
+    let session = format!("drivepref-skip-{}", std::process::id());
+    let cmd = format!(
+        "NO_COLOR=1 {} run --seed 5 --queries 10 --session {}; sleep 30",
+        bin().display(),
+        journal.display(),
+    );
+    let guard = start_80x24(&session, &cmd);
+    wait_for(&session, "query 1 of 10");
+    tmux(&["send-keys", "-t", &session, "s"]);
+    wait_for(&session, "query 2 of 10");
+    tmux(&["send-keys", "-t", &session, "f"]);
+    let s = wait_for(&session, "Stop asking after 1 of 10 questions?");
+    assert!(s.contains("is a skip, so nothing was"), "{s}");
+    tmux(&["send-keys", "-t", &session, "n"]);
+    // An answer, then undo: the screen confirms it.
+    tmux(&["send-keys", "-t", &session, "a"]);
+    wait_for(&session, "query 3 of 10");
+    tmux(&["send-keys", "-t", &session, "u"]);
+    let s = wait_for(&session, "Undone:");
+    assert!(s.contains("query 2 of 10"), "{s}");
+    tmux(&["send-keys", "-t", &session, "q"]);
+    wait_for(&session, "Quit drivepref?");
+    tmux(&["send-keys", "-t", &session, "y"]);
+    std::thread::sleep(Duration::from_millis(500));
+    drop(guard);
+    let out = run(&["export", journal.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("nothing was learned"),
+        "{}",
+        stderr(&out)
+    );
+}

@@ -45,6 +45,9 @@ pub struct ReplayView {
     pub ratings: Vec<ReplayRating>,
     /// Index into the queries, then the ratings.
     pub current: usize,
+    /// The step shown (0 … T), and whether it plays: time as on the live screens.
+    pub step: usize,
+    pub playing: bool,
     /// Seconds per step of the session's world (`world.dt`).
     pub step_seconds: f64,
     pub title: String,
@@ -139,6 +142,8 @@ impl ReplayView {
             current: 0,
             step_seconds: world.dynamics.dt,
             title,
+            step: crate::world::HORIZON,
+            playing: false,
         }
     }
 
@@ -156,7 +161,10 @@ impl ReplayView {
         let Some([title, body, footer]) = screen_areas(frame) else {
             return;
         };
-        frame.render_widget(Paragraph::new(" <-/-> previous/next   q quit"), footer);
+        frame.render_widget(
+            Paragraph::new(" n/p next/previous   space play   <-/-> step in time   q quit"),
+            footer,
+        );
         if let Some(s) = self.steps.get(self.current) {
             self.draw_query(frame, title, body, s);
         } else if let Some(r) = self.ratings.get(self.current - self.steps.len()) {
@@ -178,8 +186,8 @@ impl ReplayView {
             human,
             other,
             y_range,
-            step: crate::world::HORIZON,
-            playing: false,
+            step: self.step,
+            playing: self.playing,
             braille: false,
             color: super::color_enabled(),
             step_seconds: self.step_seconds,
@@ -276,26 +284,68 @@ impl ReplayView {
     }
 }
 
+impl ReplayView {
+    /// Apply a key: `n`/`p` (or page down/up) the next or previous query or rating, shown whole;
+    /// `<-`/`->` one step back or forward in time and `space` play, as on the live screens.
+    /// Returns false on quit.
+    pub fn on_key(&mut self, code: KeyCode, modifiers: KeyModifiers) -> bool {
+        let last = crate::world::HORIZON;
+        match code {
+            KeyCode::Char('q') | KeyCode::Esc => return false,
+            KeyCode::Char('c') if modifiers.contains(KeyModifiers::CONTROL) => return false,
+            KeyCode::Char('p') | KeyCode::PageUp => {
+                self.current = self.current.saturating_sub(1);
+                (self.step, self.playing) = (last, false);
+            }
+            KeyCode::Char('n') | KeyCode::PageDown => {
+                self.current = (self.current + 1).min(self.len().saturating_sub(1));
+                (self.step, self.playing) = (last, false);
+            }
+            KeyCode::Left => (self.step, self.playing) = (self.step.saturating_sub(1), false),
+            KeyCode::Right => (self.step, self.playing) = ((self.step + 1).min(last), false),
+            KeyCode::Char(' ') => {
+                if self.playing {
+                    self.playing = false;
+                } else {
+                    if self.step >= last {
+                        self.step = 0;
+                    }
+                    self.playing = true;
+                }
+            }
+            _ => {}
+        }
+        true
+    }
+
+    /// One tick of playback (every 0.25 s while playing).
+    pub fn tick(&mut self) {
+        if self.playing {
+            if self.step >= crate::world::HORIZON {
+                self.playing = false;
+            } else {
+                self.step += 1;
+            }
+        }
+    }
+}
+
 /// Run the viewer until `q`.
 pub fn run(mut view: ReplayView) -> io::Result<()> {
     let mut terminal = ratatui::init();
     let result = (|| -> io::Result<()> {
         loop {
             terminal.draw(|f| view.draw(f))?;
+            if !event::poll(std::time::Duration::from_millis(250))? {
+                view.tick();
+                continue;
+            }
             if let TermEvent::Key(k) = event::read()? {
                 if k.kind != KeyEventKind::Press {
                     continue;
                 }
-                match k.code {
-                    KeyCode::Char('q') | KeyCode::Esc => return Ok(()),
-                    KeyCode::Char('c') if k.modifiers.contains(KeyModifiers::CONTROL) => {
-                        return Ok(());
-                    }
-                    KeyCode::Left => view.current = view.current.saturating_sub(1),
-                    KeyCode::Right => {
-                        view.current = (view.current + 1).min(view.len().saturating_sub(1))
-                    }
-                    _ => {}
+                if !view.on_key(k.code, k.modifiers) {
+                    return Ok(());
                 }
             }
         }

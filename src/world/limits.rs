@@ -91,3 +91,60 @@ pub fn is_plausible(world: &World, vars: &QueryVars<f64>) -> bool {
         && human_is_plausible(world, vars, &vars.controls_a())
         && human_is_plausible(world, vars, &vars.controls_b())
 }
+
+/// Two of your car's trajectories closer than this everywhere (road units) look the same.
+pub const SAME_DRIVE: f64 = 0.03;
+
+/// True when some answer to the query can help (always, in the paper's world): not both options
+/// touching the other car within the first step (0.2 s; then the scenario decides, not your
+/// drive), and A and B [`SAME_DRIVE`] apart at some step. Synthesis uses such queries only.
+pub fn is_answerable(world: &World, vars: &QueryVars<f64>) -> bool {
+    use super::geometry::{footprints_overlap, motion};
+    if world.model == WorldModel::Paper {
+        return true;
+    }
+    let other = world.rollout(&vars.other_start(), &vars.other_controls());
+    let a = world.rollout(&vars.human_start(), &vars.controls_a());
+    let b = world.rollout(&vars.human_start(), &vars.controls_b());
+    let other_first = motion(&other[..2]);
+    let touches_at_once = |h: &[State<f64>; HORIZON + 1]| {
+        motion(&h[..2])
+            .iter()
+            .zip(&other_first)
+            .any(|(x, y)| footprints_overlap(x, y))
+    };
+    if touches_at_once(&a) && touches_at_once(&b) {
+        return false;
+    }
+    a.iter()
+        .zip(&b)
+        .any(|(x, y)| ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2)).sqrt() >= SAME_DRIVE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2 as UP;
+
+    #[test]
+    fn questions_no_answer_can_help_are_told_apart() {
+        let world = World::road();
+        let human = [0.0, 0.0, UP, 0.5];
+        let keep = [[0.0, 0.5]; HORIZON];
+        let left = [[1.0, 0.5]; HORIZON];
+        // The other car right behind yours, much faster: it hits you within 0.2 s whatever you do.
+        let rear = [0.0, -0.16, UP, 1.0];
+        let fast = [[0.0, 1.0]; HORIZON];
+        let q = QueryVars::from_parts(&human, &rear, &fast, &keep, &left);
+        assert!(!is_answerable(&world, &q));
+        // The same two drives with the other car far ahead: answerable.
+        let ahead = [-0.13, 0.6, UP, 0.5];
+        let q = QueryVars::from_parts(&human, &ahead, &keep, &keep, &left);
+        assert!(is_answerable(&world, &q));
+        // A and B the same drive: not.
+        let q = QueryVars::from_parts(&human, &ahead, &keep, &keep, &keep);
+        assert!(!is_answerable(&world, &q));
+        // The paper's world: always (its synthesis is the paper's).
+        assert!(is_answerable(&World::paper(), &q));
+    }
+}
