@@ -158,7 +158,7 @@ pub struct OracleSection {
 impl Default for OracleSection {
     fn default() -> Self {
         OracleSection {
-            method: Method::Active.name().into(),
+            method: Method::Plausible.name().into(),
             teacher: "ideal".into(),
             w_true: crate::reward::wire::shown(&default_w_true(WorldModel::Road)).to_vec(),
             queries: 200,
@@ -339,7 +339,7 @@ impl Config {
     pub fn apply_preset(&mut self, name: &str) -> Result<(), String> {
         // The learner's settings a preset fixes: the world, the answer model, the sampler, the
         // acquisition and the planning of synthesis starts.
-        let (model, posterior, acquisition, robust) = match name {
+        let (model, posterior, acquisition, robust, method) = match name {
             // The paper's exact method and world (Sec. IV–VI, and the original code's sampler
             // settings and single-start planning).
             "paper" => (
@@ -347,6 +347,7 @@ impl Config {
                 PosteriorSection::paper(),
                 Acquisition::Volume.name().into(),
                 false,
+                Method::Active,
             ),
             // drivepref's defaults: the road world and the best combination measured (README).
             "default" => (
@@ -354,6 +355,7 @@ impl Config {
                 PosteriorSection::default(),
                 SynthesisSection::default().acquisition,
                 true,
+                Method::Plausible,
             ),
             _ => {
                 return Err(format!(
@@ -370,6 +372,7 @@ impl Config {
         self.posterior = posterior;
         self.synthesis.acquisition = acquisition;
         self.synthesis.robust_starts = robust;
+        self.oracle.method = method.name().into();
         Ok(())
     }
 
@@ -386,9 +389,13 @@ impl Config {
     /// The compiled-in defaults of the program that wrote journal format `format`: what a key
     /// its header's config leaves out meant then. Format 1 (before the road world, git
     /// cacb60b^): the paper's world and w_true, single-start planning, the logistic model with
-    /// β = 30 and a 10 % lapse. Formats 2 and 3: today's.
+    /// β = 30 and a 10 % lapse. Formats 2 and 3: today's, but active synthesis (the query
+    /// method before `plausible`, format 4).
     pub fn defaults_of_format(format: u32) -> Config {
         let mut cfg = Config::default();
+        if format < 4 {
+            cfg.oracle.method = Method::Active.name().into();
+        }
         if format < 2 {
             cfg.world.model = WorldModel::Paper.name().into();
             cfg.posterior.beta = 30.0;
@@ -565,7 +572,7 @@ impl Config {
                 "oracle",
                 "method",
                 format!(
-                    "unknown method `{}`: expected active, non-active or non-synthesis",
+                    "unknown method `{}`: expected plausible, active (or synthesis), non-active or non-synthesis",
                     o.method
                 ),
             )
@@ -718,7 +725,7 @@ mod tests {
                 "posterior.samples",
             ),
             (
-                text.replace("method = \"active\"", "method = \"passive\""),
+                text.replace("method = \"plausible\"", "method = \"passive\""),
                 "oracle.method",
             ),
         ];

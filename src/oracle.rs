@@ -50,6 +50,9 @@ pub struct StepReport {
     /// [`RELATIVE_EVERY`] queries and at the last (when the run measures it).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relative_reward: Option<RelativeReward>,
+    /// Both options touch the other car or leave the road (`world::geometry::touches_or_leaves`):
+    /// a question between two bad drives. False for a query without trajectories.
+    pub both_bad: bool,
 }
 
 /// Relative reward is measured after every this many answers, and after the last.
@@ -97,6 +100,21 @@ pub struct Summary {
     /// The posterior mean E[w] after the last answer (normalised), the learned w*.
     #[serde(with = "crate::reward::wire")]
     pub w_mean: Weights,
+    /// The share of this run's queries whose both options touch the other car or leave the
+    /// road (absent when it made none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub both_bad: Option<f64>,
+}
+
+/// Whether both options of `query` touch the other car or leave the road, as a person sees it.
+pub fn both_bad(world: &crate::world::World, query: &Query) -> bool {
+    use crate::world::geometry::touches_or_leaves;
+    if query.query_vars().is_none() {
+        return false;
+    }
+    let t = query.trajectories(world);
+    touches_or_leaves(&world.road, &t.a.states, &t.other.states)
+        && touches_or_leaves(&world.road, &t.b.states, &t.other.states)
 }
 
 /// Ask `teacher` until `engine` holds `queries` answers. Each query and answer is recorded in
@@ -120,6 +138,7 @@ pub fn run(
     mut on_step: impl FnMut(&StepReport, &Elicitation) -> ControlFlow<()>,
 ) -> Result<Summary, RunError> {
     let mut times = Vec::with_capacity(queries);
+    let mut bad = 0usize;
     let mut last_relative: Option<RelativeReward> = None;
     let seed = engine.config().seed;
     let mut already_shown = already_shown.cloned();
@@ -144,6 +163,8 @@ pub fn run(
             probability: Some(answer_probability),
         })?;
         times.push(timing.total_ms());
+        let both_bad = both_bad(&engine.config().world, &query);
+        bad += usize::from(both_bad);
         let n = k + 1;
         let relative_reward = relative
             .filter(|r| r.due(n, queries))
@@ -161,16 +182,17 @@ pub fn run(
             information_bits,
             answer_probability,
             relative_reward,
+            both_bad,
         };
         if on_step(&report, engine).is_break() {
-            return Ok(summarize(engine, w_true, &times, last_relative));
+            return Ok(summarize(engine, w_true, &times, bad, last_relative));
         }
     }
     if last_relative.is_none() {
         // A resumed run that had nothing left to ask: measure the posterior as it stands.
         last_relative = relative.map(|r| r.reference.score(&engine.samples().mean()));
     }
-    Ok(summarize(engine, w_true, &times, last_relative))
+    Ok(summarize(engine, w_true, &times, bad, last_relative))
 }
 
 /// Record the end of the session.
@@ -299,6 +321,7 @@ fn summarize(
     engine: &Elicitation,
     w_true: &Weights,
     times: &[f64],
+    both_bad: usize,
     relative: Option<RelativeReward>,
 ) -> Summary {
     Summary {
@@ -315,5 +338,6 @@ fn summarize(
             let n = crate::reward::norm(&w);
             if n > 0.0 { w.map(|x| x / n) } else { w }
         },
+        both_bad: (!times.is_empty()).then(|| both_bad as f64 / times.len() as f64),
     }
 }

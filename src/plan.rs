@@ -101,6 +101,35 @@ pub fn plan(
     plan_from(world, bounds, scenario, w, start, settings).0
 }
 
+/// The best controls for w in `scenario` from a few manoeuvre starts (straight at three
+/// accelerations, a gentle lane change either way), each run by L-BFGS to `settings`' limit:
+/// about a tenth of [`plan_robust`]'s cost, for libraries of many drives (`query::plausible`).
+pub fn plan_quick(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    settings: &optim::Settings,
+) -> [Control<f64>; HORIZON] {
+    let scale = |frac: f64, c: usize| {
+        if frac >= 0.0 {
+            frac * bounds.control_hi[c]
+        } else {
+            -frac * bounds.control_lo[c]
+        }
+    };
+    let starts = [(0usize, 0.0), (0, -0.9), (0, 0.9), (1, 0.0), (2, 0.0)].map(
+        |(shape, a)| -> [Control<f64>; HORIZON] {
+            std::array::from_fn(|t| [scale(STEER_SHAPES[shape][t], 0), scale(a, 1)])
+        },
+    );
+    starts
+        .iter()
+        .map(|u| plan_from(world, bounds, scenario, w, u, settings))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or([[0.0, 0.0]; HORIZON], |p| p.0)
+}
+
 /// Steering shapes of the robust planner's manoeuvre starts, as fractions of the steering bound:
 /// straight, a gentle and a sharp lane change either way, and a swerve-and-hold either way.
 /// Fractions stay below 1: a start on a bound is a stationary point of the box's change of

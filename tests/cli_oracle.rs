@@ -30,16 +30,21 @@ fn prints_one_line_per_query_and_the_final_line() {
     let last = lines[6];
     let fields: Vec<&str> = last.split(' ').collect();
     assert_eq!(fields[0], "final:");
-    assert_eq!(fields[1], "method=active");
+    assert_eq!(fields[1], "method=plausible");
     assert_eq!(fields[2], "queries=6");
-    for (f, key) in fields[3..]
-        .iter()
-        .zip(["m=", "rel=", "rel_min=", "median_ms=", "p95_ms="])
-    {
+    for (f, key) in fields[3..].iter().zip([
+        "m=",
+        "rel=",
+        "rel_min=",
+        "both_bad=",
+        "median_ms=",
+        "p95_ms=",
+    ]) {
         let v = f.strip_prefix(key).expect(key);
         assert!(v.parse::<f64>().is_ok(), "{last}");
     }
-    assert_eq!(fields.len(), 8, "{last}");
+    assert_eq!(fields.len(), 9, "{last}");
+    assert_eq!(fields[6], "both_bad=0.000", "{last}");
 }
 
 #[test]

@@ -124,8 +124,12 @@ fn oracle_args<'a>(
     queries: &'a str,
     extra: &[&'a str],
 ) -> Vec<&'a str> {
+    // Active synthesis: its first query comes at once (the default method plans its library
+    // of drives first), so the timings below measure the teacher's handling alone.
     let mut args = vec![
         "oracle",
+        "--method",
+        "synthesis",
         "--teacher",
         teacher,
         "--queries",
@@ -220,7 +224,7 @@ fn an_early_reply_is_a_protocol_error_and_nothing_is_journalled_from_it() {
 
 #[test]
 fn a_second_reply_is_a_protocol_error_and_answers_do_not_shift() {
-    let end = fails_cleanly("twice", 0, &[], "(one reply per request)");
+    let end = fails_cleanly("twice", 0, &[], "one reply per request");
     assert!(
         end.stderr.contains("right after the reply") || end.stderr.contains("before the request"),
         "{}",

@@ -10,7 +10,14 @@ use std::time::{Duration, Instant};
 /// An interrupted session: `oracle --queries 30` killed after its first answers.
 fn interrupted(path: &std::path::Path) {
     let mut child = Command::new(bin())
-        .args(["oracle", "--queries", "30", "--session"])
+        .args([
+            "oracle",
+            "--method",
+            "synthesis",
+            "--queries",
+            "30",
+            "--session",
+        ])
         .arg(path)
         .stdout(Stdio::null())
         .spawn()

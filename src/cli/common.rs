@@ -99,7 +99,7 @@ pub fn resolve(
         Method::parse(m).ok_or_else(|| {
             InputError::flag(
                 "--method",
-                format!("unknown method `{m}`: expected active, non-active or non-synthesis"),
+                format!("unknown method `{m}`: expected plausible, active (or synthesis), non-active or non-synthesis"),
             )
         })?;
         cfg.oracle.method = m.clone();

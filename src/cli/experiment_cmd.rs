@@ -175,7 +175,7 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
     })?;
     let methods = parse_list("--methods", &args.methods, |m| {
         Method::parse(m).ok_or_else(|| {
-            format!("unknown method `{m}`: expected active, non-active or non-synthesis")
+            format!("unknown method `{m}`: expected plausible, active (or synthesis), non-active or non-synthesis")
         })
     })?;
     let settings = settings(args)?;

@@ -287,9 +287,12 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             (Some(median), Some(p95)) => format!(" median_ms={median:.1} p95_ms={p95:.1}"),
             _ => String::new(),
         };
+        let both_bad = summary
+            .both_bad
+            .map_or(String::new(), |b| format!(" both_bad={b:.3}"));
         writeln!(
             out,
-            "final: method={} queries={} m={:.4}{relative}{timings}",
+            "final: method={} queries={} m={:.4}{relative}{both_bad}{timings}",
             summary.method, summary.queries, summary.m
         )
         .and_then(|_| match &likert {

@@ -114,6 +114,8 @@ pub struct RunResult {
     pub ms: Vec<f64>,
     /// Answers that differ from the ideal teacher's (sign of w_true·ψ); ties and skips count.
     pub disagreements: usize,
+    /// Queries whose both options touch the other car or leave the road.
+    pub both_bad: usize,
     /// Samples of the prior (before any answer) and of the final posterior.
     pub prior: Vec<Weights>,
     pub posterior: Vec<Weights>,
@@ -253,6 +255,7 @@ fn run_one(
     let mut ms = Vec::with_capacity(plan.queries);
     let mut relative = Vec::with_capacity(plan.queries);
     let mut disagreements = 0usize;
+    let mut both_bad = 0usize;
     let summary = oracle::run(
         &mut engine,
         &mut teaching,
@@ -278,6 +281,7 @@ fn run_one(
             );
             let ideal = crate::teacher::ideal_answer(&a.w_true, &step.psi);
             disagreements += usize::from(step.answer != ideal);
+            both_bad += usize::from(step.both_bad);
             on_answer();
             if cancel.load(Ordering::Relaxed) {
                 ControlFlow::Break(())
@@ -323,6 +327,7 @@ fn run_one(
         relative,
         ms,
         disagreements,
+        both_bad,
         prior,
         posterior: engine.samples().w.clone(),
         likert,

@@ -27,6 +27,7 @@ fn err(figure: &'static str) -> impl Fn(String) -> PlotError {
 
 const ACTIVE: RGBColor = RGBColor(31, 119, 180);
 const NON_ACTIVE: RGBColor = RGBColor(214, 39, 40);
+const PLAUSIBLE: RGBColor = RGBColor(0x8e, 0x44, 0xad);
 const NON_SYNTHESIS: RGBColor = RGBColor(44, 160, 44);
 
 /// The colour of an arm: by method when the arms form one group, else one per arm.
@@ -38,18 +39,21 @@ fn color_of(plan: &Plan, arm: usize) -> RGBColor {
             .iter()
             .position(|g| *g == a.group())
             .unwrap_or(0);
-        let methods = Method::ALL.len();
-        let method_index = Method::ALL
-            .iter()
-            .position(|m| *m == a.method())
-            .unwrap_or(0);
-        let c = Palette99::pick(group_index * methods + method_index).to_rgba();
+        // The paper's three methods keep the palette they always had; `plausible` takes
+        // colours of its own further along it.
+        let paper_methods = [Method::Active, Method::NonActive, Method::NonSynthesis];
+        let pick = match paper_methods.iter().position(|m| *m == a.method()) {
+            Some(i) => group_index * paper_methods.len() + i,
+            None => 50 + group_index,
+        };
+        let c = Palette99::pick(pick).to_rgba();
         RGBColor(c.0, c.1, c.2)
     } else {
         match a.method() {
             Method::Active => ACTIVE,
             Method::NonActive => NON_ACTIVE,
             Method::NonSynthesis => NON_SYNTHESIS,
+            Method::Plausible => PLAUSIBLE,
         }
     };
     match a.space() {

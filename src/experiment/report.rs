@@ -326,6 +326,26 @@ pub fn summary(
 
     let _ = writeln!(
         s,
+        "\n## Questions between two bad drives\n\nThe share of queries whose both options \
+         touch the other car or leave the road (footprints over the continuous motion, as the \
+         personas see it; `both_bad` of `oracle`).\n"
+    );
+    let _ = writeln!(s, "| arm | both bad |\n| --- | --- |");
+    for (i, _) in plan.arms.iter().enumerate() {
+        let asked: usize = runs_of(outcome, i).map(|r| r.m.len()).sum();
+        if asked == 0 {
+            continue;
+        }
+        let bad: usize = runs_of(outcome, i).map(|r| r.both_bad).sum();
+        let _ = writeln!(
+            s,
+            "| {} | {:.3} |",
+            arm_name(plan, i),
+            bad as f64 / asked as f64
+        );
+    }
+    let _ = writeln!(
+        s,
         "\n## Time per query (sampling + generation, ms, over all runs)\n"
     );
     let _ = writeln!(s, "| arm | median | p95 |\n| --- | --- | --- |");

@@ -4,6 +4,7 @@ pub mod discrete;
 pub mod feature_space;
 pub mod non_active;
 pub mod objective;
+pub mod plausible;
 pub mod synthesis;
 
 use crate::optim;
@@ -134,20 +135,33 @@ pub enum Method {
     NonActive,
     /// Best of a fixed random set of query pairs.
     NonSynthesis,
+    /// The best pair of drives that rewards the posterior still believes in would drive
+    /// ([`plausible`]): the road world's default.
+    Plausible,
 }
 
 impl Method {
-    pub const ALL: [Method; 3] = [Method::Active, Method::NonActive, Method::NonSynthesis];
+    pub const ALL: [Method; 4] = [
+        Method::Active,
+        Method::NonActive,
+        Method::NonSynthesis,
+        Method::Plausible,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Method::Active => "active",
             Method::NonActive => "non-active",
             Method::NonSynthesis => "non-synthesis",
+            Method::Plausible => "plausible",
         }
     }
 
+    /// A method by name; `synthesis` is another name of `active` (the paper's active synthesis).
     pub fn parse(s: &str) -> Option<Self> {
+        if s == "synthesis" {
+            return Some(Method::Active);
+        }
         Self::ALL.into_iter().find(|m| m.name() == s)
     }
 }
@@ -229,6 +243,11 @@ pub fn make_generator(
         (QuerySpace::Trajectories, Method::NonSynthesis) => {
             Box::new(NonSynthesis::new(cfg, world, bounds, seed))
         }
+        (QuerySpace::Trajectories, Method::Plausible) => {
+            Box::new(plausible::PlausibleDrives::new(*cfg, seed))
+        }
+        // In feature space every ψ is a plausible difference: the active choice.
+        (QuerySpace::Features, Method::Plausible) => Box::new(ActiveFeatures::new(*cfg)),
         (QuerySpace::Features, Method::Active) => Box::new(ActiveFeatures::new(*cfg)),
         (QuerySpace::Features, Method::NonActive) => Box::new(RandomFeatures),
         (QuerySpace::Features, Method::NonSynthesis) => {

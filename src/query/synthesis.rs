@@ -7,7 +7,7 @@ use crate::optim::maximize_in_box;
 use crate::plan::{plan, plan_robust};
 use crate::reward::{W_DIM, Weights};
 use crate::rng::Stream;
-use crate::world::limits::{is_answerable, is_plausible};
+use crate::world::limits::is_plausible;
 use crate::world::query_vars::{CONTROLS_A, CONTROLS_B};
 use crate::world::{CONTROL_DIM, HORIZON, QUERY_DIM, QueryVars, Scenario, World, value};
 use nalgebra::{Const, U1};
@@ -174,12 +174,11 @@ impl QueryGenerator for ActiveSynthesis {
                 best = (vars, v);
             }
         }
-        // A question a person can answer: a difference shown, the limits met, and some answer
-        // that helps (`limits::is_answerable`; the paper's world: always).
+        // Kept exactly as the paper's method (and `--method synthesis`) has always been: the
+        // default `plausible` method is the one that asks only answerable questions.
         let usable = |vars: &QueryVars<f64>| {
             crate::reward::norm(&vars.psi(ctx.world)) >= DEGENERATE_PSI
                 && is_plausible(ctx.world, vars)
-                && is_answerable(ctx.world, vars)
         };
         if !usable(&best.0) {
             best = self.rescue(ctx, rng, &start, best, &usable);

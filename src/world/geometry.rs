@@ -100,6 +100,14 @@ pub fn min_gap_along(human: &[State<f64>], other: &[State<f64>]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Whether a drive is bad whatever the taste, as the personas see it: over the continuous
+/// motion, the footprints touch, or your car's centre crosses a painted road edge.
+pub fn touches_or_leaves(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> bool {
+    let [lo, hi] = road.painted_edges();
+    let (hm, om) = (motion(human), motion(other));
+    hm.iter().any(|s| s[0] < lo || s[0] > hi) || min_gap_along(&hm, &om) <= 0.0
+}
+
 /// How far the footprint at `s` reaches beyond the painted road edges (0 if it is on the road).
 pub fn beyond_painted_edge(road: &Road, s: &State<f64>) -> f64 {
     let [lo, hi] = road.painted_edges();

@@ -97,7 +97,7 @@ pub const SAME_DRIVE: f64 = 0.03;
 
 /// True when some answer to the query can help (always, in the paper's world): not both options
 /// touching the other car within the first step (0.2 s; then the scenario decides, not your
-/// drive), and A and B [`SAME_DRIVE`] apart at some step. Synthesis uses such queries only.
+/// drive), and A and B [`SAME_DRIVE`] apart at some step. The `plausible` method asks such queries only.
 pub fn is_answerable(world: &World, vars: &QueryVars<f64>) -> bool {
     use super::geometry::{footprints_overlap, motion};
     if world.model == WorldModel::Paper {
