@@ -158,7 +158,7 @@ pub struct OracleSection {
 impl Default for OracleSection {
     fn default() -> Self {
         OracleSection {
-            method: Method::Plausible.name().into(),
+            method: Method::Active.name().into(),
             teacher: "ideal".into(),
             w_true: crate::reward::wire::shown(&default_w_true(WorldModel::Road)).to_vec(),
             queries: 200,
@@ -355,7 +355,7 @@ impl Config {
                 PosteriorSection::default(),
                 SynthesisSection::default().acquisition,
                 true,
-                Method::Plausible,
+                Method::Active,
             ),
             _ => {
                 return Err(format!(
@@ -389,13 +389,9 @@ impl Config {
     /// The compiled-in defaults of the program that wrote journal format `format`: what a key
     /// its header's config leaves out meant then. Format 1 (before the road world, git
     /// cacb60b^): the paper's world and w_true, single-start planning, the logistic model with
-    /// β = 30 and a 10 % lapse. Formats 2 and 3: today's, but active synthesis (the query
-    /// method before `plausible`, format 4).
+    /// β = 30 and a 10 % lapse. Formats 2 and 3: today's.
     pub fn defaults_of_format(format: u32) -> Config {
         let mut cfg = Config::default();
-        if format < 4 {
-            cfg.oracle.method = Method::Active.name().into();
-        }
         if format < 2 {
             cfg.world.model = WorldModel::Paper.name().into();
             cfg.posterior.beta = 30.0;
@@ -725,7 +721,7 @@ mod tests {
                 "posterior.samples",
             ),
             (
-                text.replace("method = \"plausible\"", "method = \"passive\""),
+                text.replace("method = \"active\"", "method = \"passive\""),
                 "oracle.method",
             ),
         ];

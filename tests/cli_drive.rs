@@ -225,7 +225,12 @@ fn a_session_from_oracle_drives_in_text_and_json() {
             .zip(from_file["scenarios"].as_array().expect("scenarios"))
         {
             let (ra, rb) = (num(&a["reward"]) / norm, num(&b["reward"]));
-            assert!((ra - rb).abs() < 1e-6, "{}: {ra} vs {rb}", a["name"]);
+            // The planner's iterations stop at its tolerance, which a scaled reward moves.
+            assert!(
+                (ra - rb).abs() < 1e-4 * ra.abs().max(1.0),
+                "{}: {ra} vs {rb}",
+                a["name"]
+            );
         }
         let o = run(&[
             "drive",

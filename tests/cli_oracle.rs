@@ -30,7 +30,7 @@ fn prints_one_line_per_query_and_the_final_line() {
     let last = lines[6];
     let fields: Vec<&str> = last.split(' ').collect();
     assert_eq!(fields[0], "final:");
-    assert_eq!(fields[1], "method=plausible");
+    assert_eq!(fields[1], "method=active");
     assert_eq!(fields[2], "queries=6");
     for (f, key) in fields[3..].iter().zip([
         "m=",
@@ -44,7 +44,7 @@ fn prints_one_line_per_query_and_the_final_line() {
         assert!(v.parse::<f64>().is_ok(), "{last}");
     }
     assert_eq!(fields.len(), 9, "{last}");
-    assert_eq!(fields[6], "both_bad=0.000", "{last}");
+    assert!(fields[6].starts_with("both_bad=0."), "{last}");
 }
 
 #[test]
@@ -307,4 +307,19 @@ fn resume_refuses_flags_that_would_change_the_run() {
             stderr(&o)
         );
     }
+}
+
+/// `--method plausible`: never a question between two drives that both touch the other car or
+/// leave the road (`both_bad=0.000`), where active synthesis asks some; `synthesis` names the
+/// active method.
+#[test]
+fn the_plausible_method_asks_no_question_between_two_bad_drives() {
+    let plausible = final_fields(&["oracle", "--queries", "12", "--method", "plausible"]);
+    assert_eq!(plausible["both_bad"], 0.0);
+    let out = run(&["oracle", "--queries", "3", "--method", "synthesis"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).contains("method=active"), "{}", stdout(&out));
+    let bad = run(&["oracle", "--method", "clever"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("expected plausible, active (or synthesis)"));
 }

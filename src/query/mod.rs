@@ -136,7 +136,7 @@ pub enum Method {
     /// Best of a fixed random set of query pairs.
     NonSynthesis,
     /// The best pair of drives that rewards the posterior still believes in would drive
-    /// ([`plausible`]): the road world's default.
+    /// ([`plausible`]).
     Plausible,
 }
 

@@ -23,13 +23,13 @@ use crate::plan::plan_quick;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
 use crate::world::geometry::touches_or_leaves;
-use crate::world::limits::{SAME_DRIVE, is_answerable};
+use crate::world::limits::{HUMAN_LIMIT, SAME_DRIVE, is_answerable};
 use crate::world::query_vars::clip_to_unit_ball;
 use crate::world::{Control, HORIZON, QueryVars, Scenario, Trajectory, World};
 use rayon::prelude::*;
 
 /// Scenario starts in the library.
-pub const SCENARIOS: usize = 32;
+pub const SCENARIOS: usize = 48;
 /// Rewards drawn from the prior, planned in every scenario of the library.
 pub const PRIOR_REWARDS: usize = 16;
 /// Most-voted drives of a scenario kept as candidates for a query.
@@ -85,7 +85,7 @@ fn refine(
         &cfg.planner,
     );
     let other = scenario.other_trajectory(ctx.world);
-    Some(Drive::of(ctx.world, scenario, &other, controls))
+    Drive::of(ctx.world, scenario, &other, controls)
 }
 
 /// One drive of the library.
@@ -148,23 +148,30 @@ fn drive_for(
     w: &Weights,
 ) -> Option<Drive> {
     let controls = plan_quick(ctx.world, ctx.bounds, scenario, w, &cfg.planner);
-    Some(Drive::of(ctx.world, scenario, other, controls))
+    Drive::of(ctx.world, scenario, other, controls)
 }
 
 impl Drive {
+    /// The drive of `controls`, if it meets the world's limits (your car in the drawn pane,
+    /// `limits::HUMAN_LIMIT`; moving forward).
     fn of(
         world: &World,
         scenario: &Scenario,
         other: &Trajectory,
         controls: [Control<f64>; HORIZON],
-    ) -> Self {
+    ) -> Option<Self> {
         let human = scenario.human_trajectory(world, &controls);
-        Drive {
+        let in_pane = world.model == crate::world::WorldModel::Paper
+            || human
+                .states
+                .iter()
+                .all(|s| s[0].abs() <= HUMAN_LIMIT && s[3] >= 0.0);
+        in_pane.then(|| Drive {
             bad: touches_or_leaves(&world.road, &human.states, &other.states),
             phi: world.features(&human.states, &other.states),
             controls,
             human,
-        }
+        })
     }
 }
 
@@ -354,9 +361,9 @@ mod tests {
     fn questions_are_between_plausible_drives_and_reproducible() {
         let cfg = EngineConfig {
             seed: 3,
+            method: Method::Plausible,
             ..EngineConfig::default()
         };
-        assert_eq!(cfg.method, Method::Plausible);
         let world = cfg.world.clone();
         let run = || {
             let mut e = Elicitation::new(cfg.clone());
