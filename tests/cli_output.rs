@@ -93,6 +93,7 @@ fn every_option_shows_its_default() {
         "export",
         "plan-check",
         "drive",
+        "personas",
     ] {
         let out = run(&[sub, "--help"]);
         assert!(out.status.success(), "{sub}: {}", stderr(&out));
@@ -107,7 +108,7 @@ fn every_option_shows_its_default() {
             .collect();
         // replay's options are all flags (off unless given).
         assert!(
-            sub == "replay" || !options.is_empty(),
+            sub == "replay" || sub == "personas" || !options.is_empty(),
             "{sub} has options:\n{help}"
         );
         for line in options {

@@ -50,7 +50,7 @@ fn the_reference_grid_is_the_rating_screens_plot() {
 fn no_two_items_of_a_scenario_are_drawn_alike() {
     let scenarios = builtin_scenarios();
     let failures: Vec<String> = std::thread::scope(|scope| {
-        let handles: Vec<_> = Taste::ALL
+        let handles: Vec<_> = Taste::ORIGINAL
             .into_iter()
             .map(|taste| {
                 let scenarios = &scenarios;

@@ -64,3 +64,50 @@ fn personas_rate_the_learned_reward_best() {
         assert!(cells[9].starts_with("0 of 30"), "{persona}: {row}");
     }
 }
+
+/// `drivepref personas`: one line per persona, its name (a teacher `oracle` takes) and its rule;
+/// `experiment --teacher personas` runs each as an arm.
+#[test]
+fn the_cast_is_listed_and_runs_as_arms() {
+    let out = run(&["personas"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    let names: Vec<&str> = text
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap_or(""))
+        .collect();
+    assert!(names.len() >= 8, "{text}");
+    for (name, line) in names.iter().zip(text.lines()) {
+        assert!(name.starts_with("persona:"), "{line}");
+        assert!(line.contains("never touches the other car"), "{line}");
+        let o = run(&["oracle", "--queries", "2", "--teacher", name]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+    }
+    let dir = temp_dir("cast");
+    let out = run(&[
+        "experiment",
+        "--presets",
+        "default",
+        "--teacher",
+        "personas",
+        "--methods",
+        "active",
+        "--runs",
+        "1",
+        "--queries",
+        "2",
+        "--checkpoints",
+        "2",
+        "--quiet",
+        "--out",
+        dir.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let summary = std::fs::read_to_string(dir.join("summary.md")).expect("summary.md");
+    for name in &names {
+        assert!(
+            summary.contains(&format!("| default | {name} | active |")),
+            "{name}"
+        );
+    }
+}

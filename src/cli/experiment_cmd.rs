@@ -27,8 +27,8 @@ pub struct ExperimentArgs {
     /// Runs per method (run r uses seed S + r - 1 in every arm).
     #[arg(long, value_name = "N", default_value_t = 10)]
     runs: usize,
-    /// Simulated users, comma-separated: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE];
-    /// or one exec:CMD (the rest of the text is the command) [default: the config's, ideal].
+    /// Simulated users, comma-separated: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE],
+    /// personas (every built-in persona, one arm each; `drivepref personas` lists them); or one exec:CMD (the rest of the text is the command) [default: the config's, ideal].
     #[arg(long, value_name = "LIST")]
     teacher: Option<String>,
     /// After each run, the Likert phase with the teacher rating; summary.md pools it per arm.
@@ -184,7 +184,24 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
         Some(t) if t.trim_start().starts_with("exec:") => {
             vec![Teacher::parse(t.trim_start()).map_err(|e| InputError::flag("--teacher", e))?]
         }
-        Some(t) => parse_list("--teacher", t, Teacher::parse)?,
+        // `personas`: every built-in persona, one arm each.
+        Some(t) => parse_list("--teacher", t, |one| {
+            if one == "personas" {
+                Ok(drivepref::teacher::Taste::ALL
+                    .map(|taste| {
+                        Teacher::Persona(drivepref::teacher::Persona {
+                            taste,
+                            noise: drivepref::teacher::persona::DEFAULT_NOISE,
+                        })
+                    })
+                    .to_vec())
+            } else {
+                Teacher::parse(one).map(|t| vec![t])
+            }
+        })?
+        .into_iter()
+        .flatten()
+        .collect(),
         None => vec![first.oracle.teacher.clone()],
     };
     if let Some(t) = teachers.iter().find(|t| t.needs_trajectories())

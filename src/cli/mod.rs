@@ -54,6 +54,8 @@ enum Command {
     PlanCheck(plan_check_cmd::PlanCheckArgs),
     /// Drive a learned (or given) reward in a scenario: drawn, or as JSON.
     Drive(drive_cmd::DriveArgs),
+    /// The built-in simulated people: one line per persona, its name and its rule.
+    Personas,
 }
 
 /// Run the program; returns the exit code.
@@ -74,6 +76,7 @@ pub fn main() -> i32 {
         Some(Command::Export(args)) => export_cmd::run(&args),
         Some(Command::PlanCheck(args)) => plan_check_cmd::run(&args),
         Some(Command::Drive(args)) => drive_cmd::run(&args),
+        Some(Command::Personas) => personas(),
         None => run_cmd::run(&run_cmd::RunArgs::default()),
     };
     match result {
@@ -127,6 +130,14 @@ macro_rules! out {
     };
 }
 pub(crate) use out;
+
+/// `drivepref personas`: `persona:NAME  RULE`, one line each.
+fn personas() -> Result<i32, CliError> {
+    for taste in drivepref::teacher::Taste::ALL {
+        out!("persona:{:<12} {}", taste.name(), taste.rule())?;
+    }
+    Ok(0)
+}
 
 impl CliError {
     fn exit_code(&self) -> i32 {

@@ -25,16 +25,43 @@ pub enum Taste {
     Sporty,
     /// Lane centre and heading along the road above all.
     LaneKeeper,
+    /// Keeps to the right-hand lane (a lane choice, not any lane centre).
+    RightLane,
+    /// A smooth ride: few turns, few changes of speed.
+    Smooth,
+    /// Keeps well clear: two car lengths from the other car, never in its lane near it.
+    Defensive,
+    /// Unhurried: about a third of top speed.
+    Leisurely,
+    /// Keeps a full lane between itself and the other car, whichever side that is: a taste of
+    /// where the other car is, which no weighting of drivepref's features can say exactly.
+    WideBerth,
 }
 
 impl Taste {
-    pub const ALL: [Taste; 3] = [Taste::Cautious, Taste::Sporty, Taste::LaneKeeper];
+    pub const ALL: [Taste; 8] = [
+        Taste::Cautious,
+        Taste::Sporty,
+        Taste::LaneKeeper,
+        Taste::RightLane,
+        Taste::Smooth,
+        Taste::Defensive,
+        Taste::Leisurely,
+        Taste::WideBerth,
+    ];
+    /// The personas of the first releases (README's earlier tables).
+    pub const ORIGINAL: [Taste; 3] = [Taste::Cautious, Taste::Sporty, Taste::LaneKeeper];
 
     pub fn name(self) -> &'static str {
         match self {
             Taste::Cautious => "cautious",
             Taste::Sporty => "sporty",
             Taste::LaneKeeper => "lane-keeper",
+            Taste::RightLane => "right-lane",
+            Taste::Smooth => "smooth",
+            Taste::Defensive => "defensive",
+            Taste::Leisurely => "leisurely",
+            Taste::WideBerth => "wide-berth",
         }
     }
 
@@ -59,6 +86,33 @@ impl Taste {
                 "never touches the other car or leaves the road; then prefers the lane centre \
                  (45 %), a heading within 15° of the road (30 %), a gap of 0.05 to the other car \
                  (15 %) and a speed near 0.6 (10 %)"
+            }
+            Taste::RightLane => {
+                "never touches the other car or leaves the road; then prefers the right-hand \
+                 lane's centre (55 %), a speed near 0.6 (20 %), a gap of 0.05 to the other car \
+                 (15 %) and a heading along the road (10 %)"
+            }
+            Taste::Smooth => {
+                "never touches the other car or leaves the road; then prefers few turns (35 %: \
+                 no heading change, 0.1 rad a step is the worst) and few speed changes (35 %: \
+                 none, 0.15 a step is the worst), a gap of 0.05 to the other car (15 %) and a \
+                 speed near 0.5 (15 %)"
+            }
+            Taste::Defensive => {
+                "never touches the other car or leaves the road; then prefers a gap of two car \
+                 lengths (0.3) to the other car (45 %), never being in its lane within three car \
+                 lengths of it (30 %), half a lane to the road edge (15 %) and a speed near 0.45 \
+                 (10 %)"
+            }
+            Taste::Leisurely => {
+                "never touches the other car or leaves the road; then prefers a speed near 0.3 \
+                 (50 %), a lane centre (20 %), a gap of 0.05 to the other car (15 %) and a \
+                 heading along the road (15 %)"
+            }
+            Taste::WideBerth => {
+                "never touches the other car or leaves the road; then prefers a full lane \
+                 between itself and the other car, two lane widths centre to centre (60 %), a \
+                 lane centre (20 %) and a speed near 0.5 (20 %)"
             }
         }
     }
@@ -112,10 +166,8 @@ impl Persona {
     /// The hard rules of this persona.
     pub fn rules(&self) -> &'static [Rule] {
         match self.taste {
-            Taste::Cautious | Taste::LaneKeeper => {
-                &[Rule::NoContact, Rule::StayOnRoad, Rule::NoReversing]
-            }
             Taste::Sporty => &[Rule::NoContact, Rule::NoReversing],
+            _ => &[Rule::NoContact, Rule::StayOnRoad, Rule::NoReversing],
         }
     }
 
@@ -149,6 +201,35 @@ impl Persona {
                     + 0.30 * heading(PI / 12.0)
                     + 0.15 * saturate(seen.min_gap, 0.05)
                     + 0.10 * near(seen.mean_speed, 0.6, 0.4)
+            }
+            Taste::RightLane => {
+                0.55 * (1.0 - seen.right_lane_offset)
+                    + 0.20 * near(seen.mean_speed, 0.6, 0.4)
+                    + 0.15 * saturate(seen.min_gap, 0.05)
+                    + 0.10 * heading(PI / 6.0)
+            }
+            Taste::Smooth => {
+                0.35 * (1.0 - saturate(seen.heading_change, 0.1))
+                    + 0.35 * (1.0 - saturate(seen.speed_change, 0.15))
+                    + 0.15 * saturate(seen.min_gap, 0.05)
+                    + 0.15 * near(seen.mean_speed, 0.5, 0.4)
+            }
+            Taste::Defensive => {
+                0.45 * saturate(seen.min_gap, 0.3)
+                    + 0.30 * (1.0 - seen.shares_lane)
+                    + 0.15 * saturate(seen.edge_clearance, 0.065)
+                    + 0.10 * near(seen.mean_speed, 0.45, 0.35)
+            }
+            Taste::Leisurely => {
+                0.50 * near(seen.mean_speed, 0.3, 0.3)
+                    + 0.20 * (1.0 - seen.lane_offset)
+                    + 0.15 * saturate(seen.min_gap, 0.05)
+                    + 0.15 * heading(PI / 6.0)
+            }
+            Taste::WideBerth => {
+                0.60 * saturate(seen.lateral_separation, 0.26)
+                    + 0.20 * (1.0 - seen.lane_offset)
+                    + 0.20 * near(seen.mean_speed, 0.5, 0.4)
             }
         }
     }

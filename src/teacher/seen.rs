@@ -25,6 +25,17 @@ pub struct Seen {
     pub mean_speed: f64,
     /// Whether the car moves backwards along its heading in some step, or has negative speed.
     pub reversing: bool,
+    /// Mean distance of the centre from the right-hand lane's centre, in lane widths (0 … 1).
+    pub right_lane_offset: f64,
+    /// Mean |θ_{t+1} − θ_t| over the steps (radians per 0.2 s step): how much it turns.
+    pub heading_change: f64,
+    /// Mean |v_{t+1} − v_t| over the steps: how much it brakes and accelerates.
+    pub speed_change: f64,
+    /// Mean lateral distance between the two cars' centres (road units; two lanes: 0.26).
+    pub lateral_separation: f64,
+    /// Share of the motion in which your car is in the other car's lane (nearest lane centre)
+    /// within three car lengths (0.45) of it along the road.
+    pub shares_lane: f64,
 }
 
 impl Seen {
@@ -61,7 +72,43 @@ impl Seen {
                 let (dx, dy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
                 dx * w[0][2].cos() + dy * w[0][2].sin() < -1e-9
             });
+        let steps = human.len().saturating_sub(1).max(1) as f64;
+        let right = road.lane_centres[road.lane_centres.len() - 1];
+        let right_lane_offset = human
+            .iter()
+            .map(|s| ((s[0] - right).abs() / LANE_WIDTH).min(1.0))
+            .sum::<f64>()
+            / human.len().max(1) as f64;
+        let heading_change = human
+            .windows(2)
+            .map(|w| (w[1][2] - w[0][2]).abs())
+            .sum::<f64>()
+            / steps;
+        let speed_change = human
+            .windows(2)
+            .map(|w| (w[1][3] - w[0][3]).abs())
+            .sum::<f64>()
+            / steps;
+        let lateral_separation = hm
+            .iter()
+            .zip(&om)
+            .map(|(h, o)| (h[0] - o[0]).abs())
+            .sum::<f64>()
+            / n;
+        let shares_lane = hm
+            .iter()
+            .zip(&om)
+            .filter(|(h, o)| {
+                road.nearest_lane(h[0]) == road.nearest_lane(o[0]) && (h[1] - o[1]).abs() < 0.45
+            })
+            .count() as f64
+            / n;
         Seen {
+            right_lane_offset,
+            heading_change,
+            speed_change,
+            lateral_separation,
+            shares_lane,
             min_gap,
             beyond_edge,
             off_road,
