@@ -87,6 +87,12 @@ pub struct Summary {
     pub relative_reward: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relative_reward_min: Option<f64>,
+    /// Mean and minimum over the scenarios of the relative reward against the prior
+    /// (`relative::RelativeReward::prior_mean`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relative_reward_prior: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relative_reward_prior_min: Option<f64>,
     /// Scenarios where the relative reward after the last answer is undefined (absent if none).
     #[serde(skip_serializing_if = "is_zero")]
     pub relative_undefined: usize,
@@ -330,6 +336,8 @@ fn summarize(
         m: engine.alignment(w_true),
         relative_reward: relative.as_ref().and_then(|r| r.mean),
         relative_reward_min: relative.as_ref().and_then(|r| r.min),
+        relative_reward_prior: relative.as_ref().and_then(|r| r.prior_mean),
+        relative_reward_prior_min: relative.as_ref().and_then(|r| r.prior_min),
         relative_undefined: relative.as_ref().map_or(0, |r| r.undefined),
         median_ms: (!times.is_empty()).then(|| median(times)),
         p95_ms: (!times.is_empty()).then(|| quantile(times, 0.95)),

@@ -8,7 +8,7 @@
 //! measures the consequence, which is what a person riding in the car feels.
 
 use crate::optim;
-use crate::plan::{plan_robust, reward_of};
+use crate::plan::{plan_quick, plan_robust, reward_of};
 use crate::reward::Weights;
 use crate::world::scenario::NamedScenario;
 use crate::world::{Bounds, Control, HORIZON, World};
@@ -33,6 +33,51 @@ pub struct RelativeReward {
     pub min: Option<f64>,
     /// Scenarios where r is undefined.
     pub undefined: usize,
+    /// Mean and minimum over the scenarios of the relative reward against the prior,
+    /// r_prior = (R_true(ξ_ŵ) − R̄) / (R_true(ξ_true) − R̄), R̄ the mean of R_true over the
+    /// trajectories planned for [`PRIOR_DRAWS`] fixed draws from the prior: 0 is no better than
+    /// knowing nothing, 1 as good as the truth, below 0 worse than a guess. Undefined in a
+    /// scenario where ξ_ŵ scores above ξ_true beyond rounding, or ξ_true no better than R̄.
+    pub prior_mean: Option<f64>,
+    pub prior_min: Option<f64>,
+}
+
+/// Draws from the prior whose planned trajectories set r_prior's zero (fixed: the same in every
+/// run, whatever its seed).
+pub const PRIOR_DRAWS: usize = 32;
+
+/// R̄ per scenario: the mean of R_true over the plans for [`PRIOR_DRAWS`] fixed unit directions
+/// drawn uniformly (the prior is uniform on the ball; a plan depends on w's direction only).
+/// Planned by `plan::plan_quick` (five starts), in parallel: the robust planner for all 320
+/// would add a second to every run; a reward drawn at random is not worth its many starts.
+fn prior_means(
+    world: &World,
+    bounds: &Bounds,
+    scenarios: &[NamedScenario],
+    w_true: &Weights,
+    settings: &optim::Settings,
+) -> Vec<f64> {
+    use rayon::prelude::*;
+    let mut rng = crate::rng::Stream::new(0, crate::rng::Purpose::Planner, 7);
+    let dim = world.feature_count();
+    let draws: Vec<Weights> = (0..PRIOR_DRAWS)
+        .map(|_| {
+            let w: Weights = std::array::from_fn(|i| if i < dim { rng.normal() } else { 0.0 });
+            let n = crate::reward::norm(&w).max(1e-12);
+            w.map(|x| x / n)
+        })
+        .collect();
+    scenarios
+        .par_iter()
+        .map(|sc| {
+            let s = &sc.scenario;
+            let total: f64 = draws
+                .par_iter()
+                .map(|w| reward_of(world, s, w_true, &plan_quick(world, bounds, s, w, settings)))
+                .sum();
+            total / draws.len() as f64
+        })
+        .collect()
 }
 
 /// How far apart two rewards may be and still be the same, up to rounding.
@@ -50,6 +95,8 @@ pub struct RelativeReference {
     settings: optim::Settings,
     /// (R_true(ξ_true), R_true(ξ_worst)) per scenario.
     ends: Vec<(f64, f64)>,
+    /// R̄ per scenario: the mean of R_true over the trajectories planned for the prior draws.
+    prior_means: Vec<f64>,
 }
 
 impl RelativeReference {
@@ -73,7 +120,9 @@ impl RelativeReference {
                 )
             })
             .collect();
+        let prior_means = prior_means(world, bounds, scenarios, w_true, settings);
         RelativeReference {
+            prior_means,
             world: world.clone(),
             bounds: bounds.clone(),
             scenarios: scenarios.to_vec(),
@@ -85,13 +134,38 @@ impl RelativeReference {
 
     /// r of the trajectories planned for `estimate`, where it is defined ([`RelativeReward`]).
     pub fn score(&self, estimate: &Weights) -> RelativeReward {
-        let per_scenario: Vec<Option<f64>> = (0..self.scenarios.len())
-            .map(|i| {
-                let s = &self.scenarios[i].scenario;
-                let u = plan_robust(&self.world, &self.bounds, s, estimate, None, &self.settings);
-                self.defined_at(i, &u)
+        let plans: Vec<[Control<f64>; HORIZON]> = self
+            .scenarios
+            .iter()
+            .map(|sc| {
+                plan_robust(
+                    &self.world,
+                    &self.bounds,
+                    &sc.scenario,
+                    estimate,
+                    None,
+                    &self.settings,
+                )
             })
             .collect();
+        let per_scenario: Vec<Option<f64>> = plans
+            .iter()
+            .enumerate()
+            .map(|(i, u)| self.defined_at(i, u))
+            .collect();
+        let prior: Vec<f64> = plans
+            .iter()
+            .enumerate()
+            .filter_map(|(i, u)| self.against_prior(i, u))
+            .collect();
+        let (prior_mean, prior_min) = if prior.is_empty() {
+            (None, None)
+        } else {
+            (
+                Some(prior.iter().sum::<f64>() / prior.len() as f64),
+                Some(prior.iter().copied().fold(f64::INFINITY, f64::min)),
+            )
+        };
         let defined: Vec<f64> = per_scenario.iter().flatten().copied().collect();
         let (mean, min) = if defined.is_empty() {
             (None, None)
@@ -102,6 +176,8 @@ impl RelativeReference {
             )
         };
         RelativeReward {
+            prior_mean,
+            prior_min,
             mean,
             min,
             undefined: per_scenario.len() - defined.len(),
@@ -124,6 +200,18 @@ impl RelativeReference {
 }
 
 impl RelativeReference {
+    /// r_prior of the human controls `u` in scenario number `i` ([`RelativeReward`]).
+    fn against_prior(&self, i: usize, u: &[Control<f64>; HORIZON]) -> Option<f64> {
+        let (best, _) = self.ends[i];
+        let zero = self.prior_means[i];
+        let r = reward_of(&self.world, &self.scenarios[i].scenario, &self.w_true, u);
+        let tol = tolerance(best, zero);
+        if best - zero <= tol || r > best + tol {
+            return None;
+        }
+        Some(((r - zero) / (best - zero)).min(1.0))
+    }
+
     /// r of the human controls `u` in scenario number `i`, unchecked (a scenario where every
     /// trajectory is as good as any other counts as 1): the ideal teacher's Likert rating,
     /// 1 + 6r with r clamped to [0, 1].
@@ -185,5 +273,21 @@ mod tests {
             "{opposite:?}"
         );
         assert_eq!(truth.per_scenario.len(), 10);
+        // Against the prior: the truth 1, its opposite worse than a guess, and a reward from
+        // the prior about as good as the prior's average (the metric is not saturated).
+        assert!(
+            truth.prior_mean.is_some_and(|r| (r - 1.0).abs() < 1e-9),
+            "{truth:?}"
+        );
+        assert!(opposite.prior_mean.is_some_and(|r| r < 0.0), "{opposite:?}");
+        let mut rng = crate::rng::Stream::new(5, crate::rng::Purpose::Run, 0);
+        let guesses: Vec<f64> = (0..8)
+            .filter_map(|_| {
+                let g: Weights = std::array::from_fn(|i| if i < 6 { rng.normal() } else { 0.0 });
+                reference.score(&g).prior_mean
+            })
+            .collect();
+        let mean = guesses.iter().sum::<f64>() / guesses.len() as f64;
+        assert!(mean.abs() < 0.5, "{guesses:?}");
     }
 }

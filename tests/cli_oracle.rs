@@ -36,6 +36,8 @@ fn prints_one_line_per_query_and_the_final_line() {
         "m=",
         "rel=",
         "rel_min=",
+        "rel_prior=",
+        "rel_prior_min=",
         "both_bad=",
         "median_ms=",
         "p95_ms=",
@@ -43,8 +45,8 @@ fn prints_one_line_per_query_and_the_final_line() {
         let v = f.strip_prefix(key).expect(key);
         assert!(v.parse::<f64>().is_ok(), "{last}");
     }
-    assert_eq!(fields.len(), 9, "{last}");
-    assert!(fields[6].starts_with("both_bad=0."), "{last}");
+    assert_eq!(fields.len(), 11, "{last}");
+    assert!(fields[8].starts_with("both_bad=0."), "{last}");
 }
 
 #[test]

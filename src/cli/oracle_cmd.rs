@@ -271,13 +271,16 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         writeln!(out, "{line}")
     } else {
         let relative = if summary.relative_reward.is_some() || summary.relative_undefined > 0 {
+            let shown = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.3}"));
             format!(
-                " {}",
+                " {} rel_prior={} rel_prior_min={}",
                 relative_text(
                     summary.relative_reward,
                     summary.relative_reward_min,
                     summary.relative_undefined
-                )
+                ),
+                shown(summary.relative_reward_prior),
+                shown(summary.relative_reward_prior_min)
             )
         } else {
             String::new()
