@@ -167,55 +167,72 @@ criterion_group! {
 criterion_main!(engine);
 
 /// The TUI's path from an answer key to the next query on screen: the worker's handler for
-/// `Request::Answer` (record, update, resample, synthesize, record), after 10 answers.
+/// `Request::Answer` (record, update, resample, generate, record), after 10 answers, for the
+/// default method (active synthesis) and `plausible` (its library already planned).
 fn tui_latency(c: &mut Criterion) {
-    use criterion::BatchSize;
+    use drivepref::query::Method;
     use drivepref::reward::Answer;
     use drivepref::tui::worker::{EngineTask, Request};
-    let mut e = Elicitation::new(EngineConfig::default());
-    let w_true = default_w_true(e.config().world.model);
-    let world = e.config().world.clone();
-    let mut teacher = Teaching::start(
-        &Teacher::Ideal,
-        &world,
-        TeachingPlan {
-            queries: 10,
-            likert: false,
-            timeout: std::time::Duration::from_secs(30),
-        },
-    )
-    .expect("in-process teacher");
-    let _ = oracle::run(
-        &mut e,
-        &mut teacher,
-        &w_true,
-        10,
-        &mut drivepref::session::NullLog,
-        None,
-        None,
-        |_, _| std::ops::ControlFlow::Continue(()),
-    );
-    let history: Vec<_> = e.history().map(|(q, a)| (q.clone(), a)).collect();
-    c.bench_function("tui/answer key to next query (after 10 answers)", |b| {
-        b.iter_batched_ref(
-            || {
-                let mut t = EngineTask::new(
-                    Elicitation::with_history(EngineConfig::default(), &history),
-                    Box::new(drivepref::session::NullLog),
-                    20,
-                    Vec::new(),
-                    None,
-                );
-                t.handle(Request::Start);
-                t
+    for method in [Method::Active, Method::Plausible] {
+        let cfg = EngineConfig {
+            method,
+            ..EngineConfig::default()
+        };
+        let mut e = Elicitation::new(cfg.clone());
+        let w_true = default_w_true(e.config().world.model);
+        let world = e.config().world.clone();
+        let mut teacher = Teaching::start(
+            &Teacher::Ideal,
+            &world,
+            TeachingPlan {
+                queries: 10,
+                likert: false,
+                timeout: std::time::Duration::from_secs(30),
             },
-            |t| {
-                black_box(t.handle(Request::Answer {
-                    answer: Answer::A,
-                    response_ms: 0.0,
-                }))
-            },
-            BatchSize::PerIteration,
         )
-    });
+        .expect("in-process teacher");
+        let _ = oracle::run(
+            &mut e,
+            &mut teacher,
+            &w_true,
+            10,
+            &mut drivepref::session::NullLog,
+            None,
+            None,
+            |_, _| std::ops::ControlFlow::Continue(()),
+        );
+        let history: Vec<_> = e.history().map(|(q, a)| (q.clone(), a)).collect();
+        let name = match method {
+            Method::Active => "tui/answer key to next query (after 10 answers)".to_string(),
+            m => format!(
+                "tui/{}/answer key to next query (after 10 answers)",
+                m.name()
+            ),
+        };
+        // One task for every iteration (the plausible library is planned once, as in a
+        // session): before each timed answer, an untimed undo brings query 10 back.
+        let mut t = EngineTask::new(
+            Elicitation::with_history(cfg.clone(), &history),
+            Box::new(drivepref::session::NullLog),
+            20,
+            Vec::new(),
+            None,
+        );
+        t.handle(Request::Start);
+        c.bench_function(&name, |b| {
+            b.iter_custom(|iters| {
+                let mut total = std::time::Duration::ZERO;
+                for _ in 0..iters {
+                    t.handle(Request::Undo);
+                    let start = std::time::Instant::now();
+                    black_box(t.handle(Request::Answer {
+                        answer: Answer::A,
+                        response_ms: 0.0,
+                    }));
+                    total += start.elapsed();
+                }
+                total
+            })
+        });
+    }
 }
