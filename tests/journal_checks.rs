@@ -542,3 +542,28 @@ fn weight_files_name_themselves_and_their_schema_is_checked() {
         "drivepref-export/2",
     );
 }
+
+/// A scenario's description is words, corrected between releases: a journal whose Likert
+/// phase recorded an older description of a built-in scenario still verifies and exports (the
+/// numbers planned in are what must match).
+#[test]
+fn an_older_description_of_a_built_in_scenario_still_verifies() {
+    let dir = temp_dir("old-description");
+    let base = likert_journal(&dir);
+    let mut lines = lines_of(&base);
+    let at = all_of(&lines, "phase")
+        .into_iter()
+        .find(|&i| lines[i].contains("\"scenarios\""))
+        .expect("a likert phase with its scenarios");
+    lines[at] = edit(&lines[at], |v| {
+        for sc in v["scenarios"].as_array_mut().expect("scenarios") {
+            if sc["name"] == "merge-into-your-lane" {
+                sc["description"] =
+                    "The car in the right lane merges into your lane just ahead of you.".into();
+            }
+        }
+    });
+    let older = write(&dir, "older.jsonl", &lines);
+    let (verify, export, first) = verdicts(&older);
+    assert_eq!((verify, export), (Some(0), Some(0)), "{first}");
+}

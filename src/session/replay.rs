@@ -360,12 +360,14 @@ fn same_scenarios(recorded: &[NamedScenario], expected: &[NamedScenario]) -> boo
         v.extend(sc.other_controls.iter().flatten());
         v
     };
+    // Names and numbers, not descriptions: a description is words about the scenario, and
+    // words are corrected between releases (the merge and weaving ones were), while what is
+    // planned in it is the numbers.
     recorded.len() == expected.len()
-        && recorded.iter().zip(expected).all(|(a, b)| {
-            a.name == b.name
-                && a.description == b.description
-                && close_all(&numbers(a), &numbers(b))
-        })
+        && recorded
+            .iter()
+            .zip(expected)
+            .all(|(a, b)| a.name == b.name && close_all(&numbers(a), &numbers(b)))
 }
 
 /// Relative closeness of two recorded numbers (JSON round-trips f64 exactly; the tolerance
