@@ -111,13 +111,7 @@ pub fn plan_quick(
     w: &Weights,
     settings: &optim::Settings,
 ) -> [Control<f64>; HORIZON] {
-    let scale = |frac: f64, c: usize| {
-        if frac >= 0.0 {
-            frac * bounds.control_hi[c]
-        } else {
-            -frac * bounds.control_lo[c]
-        }
-    };
+    let scale = |frac: f64, c: usize| scaled(bounds, frac, c);
     let starts = [(0usize, 0.0), (0, -0.9), (0, 0.9), (1, 0.0), (2, 0.0)].map(
         |(shape, a)| -> [Control<f64>; HORIZON] {
             std::array::from_fn(|t| [scale(STEER_SHAPES[shape][t], 0), scale(a, 1)])
@@ -128,6 +122,15 @@ pub fn plan_quick(
         .map(|u| plan_from(world, bounds, scenario, w, u, settings))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map_or([[0.0, 0.0]; HORIZON], |p| p.0)
+}
+
+/// `frac` of control `c`'s bound on its side: of the upper bound if ≥ 0, else of the lower.
+fn scaled(bounds: &Bounds, frac: f64, c: usize) -> f64 {
+    if frac >= 0.0 {
+        frac * bounds.control_hi[c]
+    } else {
+        -frac * bounds.control_lo[c]
+    }
 }
 
 /// Steering shapes of the robust planner's manoeuvre starts, as fractions of the steering bound:
@@ -162,13 +165,7 @@ pub fn robust_starts(
 ) -> Vec<[Control<f64>; HORIZON]> {
     let mut starts = vec![[[0.0, 0.0]; HORIZON]];
     starts.extend(hint.copied());
-    let scale = |frac: f64, c: usize| {
-        if frac >= 0.0 {
-            frac * bounds.control_hi[c]
-        } else {
-            -frac * bounds.control_lo[c]
-        }
-    };
+    let scale = |frac: f64, c: usize| scaled(bounds, frac, c);
     for shape in &STEER_SHAPES {
         for a in ACCEL_LEVELS {
             starts.push(std::array::from_fn(|t| [scale(shape[t], 0), scale(a, 1)]));

@@ -59,13 +59,8 @@ fn prior_means(
 ) -> Vec<f64> {
     use rayon::prelude::*;
     let mut rng = crate::rng::Stream::new(0, crate::rng::Purpose::Planner, 7);
-    let dim = world.feature_count();
     let draws: Vec<Weights> = (0..PRIOR_DRAWS)
-        .map(|_| {
-            let w: Weights = std::array::from_fn(|i| if i < dim { rng.normal() } else { 0.0 });
-            let n = crate::reward::norm(&w).max(1e-12);
-            w.map(|x| x / n)
-        })
+        .map(|_| crate::reward::prior_direction(world.feature_count(), &mut rng))
         .collect();
     scenarios
         .par_iter()
@@ -78,6 +73,17 @@ fn prior_means(
             total / draws.len() as f64
         })
         .collect()
+}
+
+/// Mean and minimum of `values` (None for both when there are none).
+fn mean_and_min(values: &[f64]) -> (Option<f64>, Option<f64>) {
+    if values.is_empty() {
+        return (None, None);
+    }
+    (
+        Some(values.iter().sum::<f64>() / values.len() as f64),
+        Some(values.iter().copied().fold(f64::INFINITY, f64::min)),
+    )
 }
 
 /// How far apart two rewards may be and still be the same, up to rounding.
@@ -158,23 +164,9 @@ impl RelativeReference {
             .enumerate()
             .filter_map(|(i, u)| self.against_prior(i, u))
             .collect();
-        let (prior_mean, prior_min) = if prior.is_empty() {
-            (None, None)
-        } else {
-            (
-                Some(prior.iter().sum::<f64>() / prior.len() as f64),
-                Some(prior.iter().copied().fold(f64::INFINITY, f64::min)),
-            )
-        };
+        let (prior_mean, prior_min) = mean_and_min(&prior);
         let defined: Vec<f64> = per_scenario.iter().flatten().copied().collect();
-        let (mean, min) = if defined.is_empty() {
-            (None, None)
-        } else {
-            (
-                Some(defined.iter().sum::<f64>() / defined.len() as f64),
-                Some(defined.iter().copied().fold(f64::INFINITY, f64::min)),
-            )
-        };
+        let (mean, min) = mean_and_min(&defined);
         RelativeReward {
             prior_mean,
             prior_min,

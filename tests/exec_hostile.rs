@@ -345,7 +345,7 @@ fn ctrl_c_during_a_hang_stops_the_teacher() {
 }
 
 /// Each experiment run starts its own teacher, each writing its group to its own directory.
-fn experiment_teacher(dir: &Path, mode: &str) -> (String, PathBuf) {
+fn experiment_teacher(dir: &Path, mode: &str) -> String {
     let script = dir.join("per-run.sh");
     std::fs::write(
         &script,
@@ -355,7 +355,7 @@ fn experiment_teacher(dir: &Path, mode: &str) -> (String, PathBuf) {
         ),
     )
     .expect("script");
-    (format!("exec:sh {}", script.display()), dir.to_path_buf())
+    format!("exec:sh {}", script.display())
 }
 
 fn experiment_groups_gone(dir: &Path) {
@@ -371,10 +371,15 @@ fn experiment_groups_gone(dir: &Path) {
     assert!(started > 0, "no teacher started");
 }
 
-#[test]
-fn an_experiment_whose_teachers_hang_leaves_none() {
-    let dir = temp_dir("exec-experiment");
-    let (t, _) = experiment_teacher(&dir, "hang");
+/// `experiment --runs 4 --jobs 2` whose every teacher hangs at its third request, with reply
+/// timeout `timeout` (seconds) and, with `signal_after`, a Ctrl-C then; its directory.
+fn hanging_experiment(
+    name: &str,
+    timeout: &str,
+    signal_after: Option<Duration>,
+) -> (Ended, PathBuf) {
+    let dir = temp_dir(name);
+    let t = experiment_teacher(&dir, "hang");
     let out = dir.join("results");
     let args = [
         "experiment",
@@ -391,47 +396,26 @@ fn an_experiment_whose_teachers_hang_leaves_none() {
         "--checkpoints",
         "5",
         "--teacher-timeout",
-        "2",
+        timeout,
         "--quiet",
         "--out",
         out.to_str().expect("utf-8"),
     ];
-    let end = run_measured(&args, &dir, Duration::from_secs(60), None);
+    let end = run_measured(&args, &dir, Duration::from_secs(60), signal_after);
+    (end, dir)
+}
+
+#[test]
+fn an_experiment_whose_teachers_hang_leaves_none() {
+    let (end, dir) = hanging_experiment("exec-experiment", "2", None);
     assert_eq!(end.code, Some(2), "{}", end.stderr);
     experiment_groups_gone(&dir);
 }
 
 #[test]
 fn ctrl_c_stops_an_experiment_and_its_teachers() {
-    let dir = temp_dir("exec-experiment-sigint");
-    let (t, _) = experiment_teacher(&dir, "hang");
-    let out = dir.join("results");
-    let args = [
-        "experiment",
-        "--teacher",
-        &t,
-        "--methods",
-        "active",
-        "--runs",
-        "4",
-        "--jobs",
-        "2",
-        "--queries",
-        "5",
-        "--checkpoints",
-        "5",
-        "--teacher-timeout",
-        "60",
-        "--quiet",
-        "--out",
-        out.to_str().expect("utf-8"),
-    ];
-    let end = run_measured(
-        &args,
-        &dir,
-        Duration::from_secs(60),
-        Some(Duration::from_secs(3)),
-    );
+    let (end, dir) =
+        hanging_experiment("exec-experiment-sigint", "60", Some(Duration::from_secs(3)));
     assert_eq!(end.code, Some(130), "{}", end.stderr);
     assert!(end.elapsed < Duration::from_secs(8), "{:?}", end.elapsed);
     experiment_groups_gone(&dir);

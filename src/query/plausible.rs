@@ -23,7 +23,7 @@ use crate::plan::plan_quick;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
 use crate::world::geometry::touches_or_leaves;
-use crate::world::limits::{HUMAN_LIMIT, SAME_DRIVE, is_answerable};
+use crate::world::limits::{HUMAN_LIMIT, SAME_DRIVE, answerable_states};
 use crate::world::query_vars::clip_to_unit_ball;
 use crate::world::{Control, HORIZON, QueryVars, Scenario, Trajectory, World};
 use rayon::prelude::*;
@@ -131,14 +131,6 @@ impl PlausibleDrives {
     }
 }
 
-/// A reward direction drawn from the prior (uniform on the unit sphere of the world's features).
-fn prior_reward(world: &World, rng: &mut Stream) -> Weights {
-    let dim = world.feature_count();
-    let w: Weights = std::array::from_fn(|i| if i < dim { rng.normal() } else { 0.0 });
-    let n = norm(&w).max(1e-12);
-    w.map(|x| x / n)
-}
-
 /// The drive `w` gives in `scenario`.
 fn drive_for(
     ctx: &Context<'_>,
@@ -186,7 +178,7 @@ fn build_library(ctx: &Context<'_>, cfg: &SynthesisConfig, seed: u64) -> Vec<Ent
                 other_controls: v.other_controls(),
             };
             let rewards = (0..PRIOR_REWARDS)
-                .map(|_| prior_reward(ctx.world, &mut rng))
+                .map(|_| crate::reward::prior_direction(ctx.world.feature_count(), &mut rng))
                 .collect();
             (scenario, rewards)
         })
@@ -235,7 +227,7 @@ impl QueryGenerator for PlausibleDrives {
 
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
         let cfg = self.cfg;
-        let library = self.library(ctx).to_vec();
+        let library = self.library(ctx);
         let coarse = every(ctx.samples, COARSE_STEP);
         let samples = &ctx.samples.w;
         // Every posterior sample votes for its best drive in every scenario.
@@ -282,8 +274,10 @@ impl QueryGenerator for PlausibleDrives {
             answers: ctx.answers,
         };
         let mut screened: Vec<Pick> = Vec::new();
+        let paper = ctx.world.model == crate::world::WorldModel::Paper;
         for (s, entry) in library.iter().enumerate() {
             let votes = &votes[s];
+            let other = entry.scenario.other_trajectory(ctx.world);
             let mut order: Vec<usize> = (0..entry.drives.len()).filter(|&i| votes[i] > 0).collect();
             order.sort_by_key(|&i| std::cmp::Reverse(votes[i]));
             let mut candidates: Vec<&Drive> = order
@@ -294,19 +288,15 @@ impl QueryGenerator for PlausibleDrives {
             candidates.extend(refined.iter().filter(|(rs, _)| *rs == s).map(|(_, d)| d));
             for (i, x) in candidates.iter().enumerate() {
                 for y in &candidates[i + 1..] {
-                    let vars = QueryVars::from_parts(
-                        &entry.scenario.human_start,
-                        &entry.scenario.other_start,
-                        &entry.scenario.other_controls,
-                        &x.controls,
-                        &y.controls,
-                    );
                     let psi = clip_to_unit_ball(std::array::from_fn(|k| x.phi[k] - y.phi[k]));
-                    if (x.bad && y.bad)
-                        || norm(&psi) < super::DEGENERATE_PSI
-                        || x.human.max_distance(&y.human) < SAME_DRIVE
-                        || !is_answerable(ctx.world, &vars)
-                    {
+                    // `limits::is_answerable` on the states at hand (A and B apart somewhere,
+                    // not both touching at once); the paper's world asks only that they differ.
+                    let answerable = if paper {
+                        x.human.max_distance(&y.human) >= SAME_DRIVE
+                    } else {
+                        answerable_states(&other.states, &x.human.states, &y.human.states)
+                    };
+                    if (x.bad && y.bad) || norm(&psi) < super::DEGENERATE_PSI || !answerable {
                         continue;
                     }
                     screened.push(Pick {

@@ -33,3 +33,11 @@ pub fn dot(a: &Weights, b: &Weights) -> f64 {
 pub fn norm(a: &Weights) -> f64 {
     dot(a, a).sqrt()
 }
+
+/// A reward direction drawn from the prior: uniform on the unit sphere of the first `dim`
+/// features (the prior is uniform on the ball; a plan depends on w's direction only).
+pub fn prior_direction(dim: usize, rng: &mut crate::rng::Stream) -> Weights {
+    let w: Weights = std::array::from_fn(|i| if i < dim { rng.normal() } else { 0.0 });
+    let n = norm(&w).max(1e-12);
+    w.map(|x| x / n)
+}

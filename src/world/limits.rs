@@ -99,13 +99,22 @@ pub const SAME_DRIVE: f64 = 0.03;
 /// touching the other car within the first step (0.2 s; then the scenario decides, not your
 /// drive), and A and B [`SAME_DRIVE`] apart at some step. The `plausible` method asks such queries only.
 pub fn is_answerable(world: &World, vars: &QueryVars<f64>) -> bool {
-    use super::geometry::{footprints_overlap, motion};
     if world.model == WorldModel::Paper {
         return true;
     }
     let other = world.rollout(&vars.other_start(), &vars.other_controls());
     let a = world.rollout(&vars.human_start(), &vars.controls_a());
     let b = world.rollout(&vars.human_start(), &vars.controls_b());
+    answerable_states(&other, &a, &b)
+}
+
+/// [`is_answerable`] of the rolled-out cars (the road world's rule).
+pub fn answerable_states(
+    other: &[State<f64>; HORIZON + 1],
+    a: &[State<f64>; HORIZON + 1],
+    b: &[State<f64>; HORIZON + 1],
+) -> bool {
+    use super::geometry::{footprints_overlap, motion};
     let other_first = motion(&other[..2]);
     let touches_at_once = |h: &[State<f64>; HORIZON + 1]| {
         motion(&h[..2])
@@ -113,11 +122,11 @@ pub fn is_answerable(world: &World, vars: &QueryVars<f64>) -> bool {
             .zip(&other_first)
             .any(|(x, y)| footprints_overlap(x, y))
     };
-    if touches_at_once(&a) && touches_at_once(&b) {
+    if touches_at_once(a) && touches_at_once(b) {
         return false;
     }
     a.iter()
-        .zip(&b)
+        .zip(b)
         .any(|(x, y)| ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2)).sqrt() >= SAME_DRIVE)
 }
 
