@@ -1,6 +1,7 @@
 //! The learning loop of Alg. 1 as a value you step: sample, generate a query, take an answer,
 //! update. Every face (TUI, headless oracle, replay, experiments) drives this one loop.
 
+use crate::plot_frame::Visibility;
 use crate::query::{
     Context, Method, Query, QueryGenerator, QuerySpace, SynthesisConfig, make_generator,
 };
@@ -27,17 +28,36 @@ pub struct EngineConfig {
     pub seed: u64,
     /// When a Likert perturbation counts as looking different (the journal's format decides
     /// for a recorded session: `session::replay::header_config`).
-    pub likert_visibility: crate::likert::Visibility,
+    pub likert_visibility: Visibility,
 }
 
 impl Default for EngineConfig {
-    /// The compiled-in defaults of `config.toml` (drivepref's measured best). They are not
-    /// user input, and a test checks that they validate.
+    /// The compiled-in defaults of `config.toml` (drivepref's measured best), from each
+    /// section's defaults. They are not user input; a test checks that they are what
+    /// `config::Config::default()` validates to.
     fn default() -> Self {
-        crate::config::Config::default()
-            .validate("defaults", "")
-            .map(|v| v.engine)
-            .expect("the compiled-in defaults are valid")
+        use crate::query::settings::SynthesisSection;
+        use crate::reward::settings::PosteriorSection;
+        use crate::world::settings::WorldSection;
+        let world = WorldSection::default().check();
+        let posterior = PosteriorSection::default().check();
+        let (Ok(world), Ok(posterior)) = (world, posterior) else {
+            unreachable!("the compiled-in defaults are valid (tested)")
+        };
+        let Ok(synthesis) = SynthesisSection::default().check(posterior.model.rule) else {
+            unreachable!("the compiled-in defaults are valid (tested)")
+        };
+        EngineConfig {
+            bounds: world.bounds(),
+            world,
+            model: posterior.model,
+            sampler: posterior.sampler,
+            synthesis,
+            method: Method::Active,
+            space: QuerySpace::Trajectories,
+            seed: crate::rng::DEFAULT_SEED,
+            likert_visibility: Visibility::default(),
+        }
     }
 }
 
@@ -53,8 +73,8 @@ impl EngineConfig {
             synthesis: SynthesisConfig::default(),
             method: Method::Active,
             space: QuerySpace::Trajectories,
-            seed: 1,
-            likert_visibility: crate::likert::Visibility::default(),
+            seed: crate::rng::DEFAULT_SEED,
+            likert_visibility: Visibility::default(),
         }
     }
 }

@@ -57,3 +57,26 @@ pub fn state_cells(
         col(s[0], cols).zip(row(s[1], y_range, rows))
     })
 }
+
+/// When a perturbed item counts as looking different from the scenario's other items.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Visibility {
+    /// Its trajectory comes [`crate::likert::VISIBLE_DISTANCE`] from w*'s somewhere (journal formats 1–3).
+    Distance,
+    /// That, and at some step your car is drawn in another cell of the smallest rating screen
+    /// ([`LIKERT_REFERENCE_GRID`]) than in every item of its scenario so far
+    /// (w*'s, and for w2 also w1's): no two items of a scenario look the same (format 4 on).
+    #[default]
+    Cells,
+}
+
+impl Visibility {
+    /// The rule the Likert phase of a journal of `format` was built with.
+    pub fn for_format(format: u32) -> Self {
+        if format < 4 {
+            Visibility::Distance
+        } else {
+            Visibility::Cells
+        }
+    }
+}

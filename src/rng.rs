@@ -13,6 +13,9 @@ use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The name of the generator algorithm, as written in session files.
+/// The seed of a run when none is given (`oracle.seed`).
+pub const DEFAULT_SEED: u64 = 1;
+
 pub const RNG_ALGORITHM: &str = "xoshiro256++ (seeded by splitmix64 of seed, purpose, index)";
 
 /// What a stream of random numbers is used for; each purpose gets independent draws.

@@ -1,10 +1,9 @@
 //! Options shared by several subcommands, and their resolution into a checked config.
 
 use clap::Args;
-use drivepref::config::{Config, ValidConfig, parse_weights};
+use drivepref::config::{Config, Origin, ValidConfig};
 use drivepref::input_error::InputError;
-use drivepref::query::Method;
-use drivepref::teacher::Teacher;
+use drivepref::reward::parse_weights;
 use std::path::PathBuf;
 
 /// Options that override the config file.
@@ -31,19 +30,34 @@ pub struct EngineArgs {
     pub acquisition: Option<String>,
 }
 
-/// Overrides of the oracle section, checked one flag at a time.
+/// The teacher's flags `oracle` and `experiment` share (each has its own `--teacher`: one
+/// teacher, or a list of arms).
+#[derive(Args, Debug, Default, Clone)]
+pub struct TeacherArgs {
+    /// After the queries (of each run, in an experiment), the Likert phase with the teacher
+    /// rating each trajectory (an experiment's summary.md pools it per arm).
+    #[arg(long)]
+    pub likert: bool,
+    /// Seconds to wait for each reply of an exec: teacher [default: 30].
+    #[arg(long, value_name = "SECS")]
+    pub teacher_timeout: Option<f64>,
+    /// True weights, one per feature of the world, comma-separated (road: road boundary, lanes,
+    /// speed, heading, collision, speed deviation; paper: the first five), normalised; or a
+    /// file written by `drivepref export` (default: config oracle.w_true, else the world's).
+    #[arg(long, value_name = "W", allow_hyphen_values = true)]
+    pub w_true: Option<String>,
+}
+
+/// Overrides of the oracle section.
 #[derive(Debug, Default, Clone)]
 pub struct OracleOverrides {
     pub method: Option<String>,
     pub teacher: Option<String>,
-    pub w_true: Option<String>,
-    /// Run the Likert phase after the queries (`--likert`).
-    pub likert: bool,
-    /// Seconds to wait for an external teacher's reply (`--teacher-timeout`).
-    pub teacher_timeout: Option<f64>,
+    pub teacher_args: TeacherArgs,
 }
 
-/// Load the config (file or defaults), apply flag overrides, and check the result.
+/// Load the config (file or defaults), write the flags into it, and check the result once:
+/// an error in a key a flag set names the flag, any other the file's line.
 pub fn resolve(
     args: &EngineArgs,
     oracle: &OracleOverrides,
@@ -56,74 +70,52 @@ pub fn resolve(
         }
         None => (Config::default(), String::new(), "defaults".to_string()),
     };
-    // The file must be valid on its own: its errors name its lines.
-    cfg.validate(&source, &text)?;
+    let mut flags: Vec<(&'static str, &'static str)> = Vec::new();
     if let Some(name) = &args.preset {
         cfg.apply_preset(name)
             .map_err(|e| InputError::flag("--preset", e))?;
     }
     if let Some(a) = &args.acquisition {
-        let acquisition = drivepref::query::Acquisition::parse(a).ok_or_else(|| {
-            InputError::flag(
-                "--acquisition",
-                format!("unknown acquisition `{a}`: expected information or volume"),
-            )
-        })?;
-        let rule = drivepref::reward::UpdateRule::parse(&cfg.posterior.update);
-        if rule.is_some_and(|r| !acquisition.fits(r)) {
-            return Err(InputError::flag(
-                "--acquisition",
-                "information needs the logistic answer model; the hinge (eq. 14, --preset paper) is not a probability",
-            ));
-        }
         cfg.synthesis.acquisition = a.clone();
+        flags.push(("synthesis.acquisition", "--acquisition"));
     }
     if let Some(seed) = args.seed {
         cfg.oracle.seed = seed;
     }
     if let Some(q) = args.queries {
-        let range = drivepref::config::ranges::QUERIES;
-        if !range.contains(q as f64) {
-            return Err(InputError::flag(
-                "--queries",
-                format!("must be in {range}, got {q}"),
-            ));
-        }
         if queries_into_tui {
             cfg.tui.queries = q;
+            flags.push(("tui.queries", "--queries"));
         } else {
             cfg.oracle.queries = q;
+            flags.push(("oracle.queries", "--queries"));
         }
     }
     if let Some(m) = &oracle.method {
-        Method::parse(m).ok_or_else(|| {
-            InputError::flag(
-                "--method",
-                format!("unknown method `{m}`: expected plausible, active (or synthesis), non-active or non-synthesis"),
-            )
-        })?;
         cfg.oracle.method = m.clone();
+        flags.push(("oracle.method", "--method"));
     }
     if let Some(t) = &oracle.teacher {
-        Teacher::parse(t).map_err(|e| InputError::flag("--teacher", e))?;
         cfg.oracle.teacher = t.clone();
+        flags.push(("oracle.teacher", "--teacher"));
     }
-    if oracle.likert {
+    let teacher = &oracle.teacher_args;
+    if teacher.likert {
         cfg.oracle.likert = true;
     }
-    if let Some(t) = oracle.teacher_timeout {
-        if !(t > 0.0 && t <= 86_400.0) {
-            return Err(InputError::flag(
-                "--teacher-timeout",
-                format!("{t} is not a number of seconds in (0, 86400]"),
-            ));
-        }
+    if let Some(t) = teacher.teacher_timeout {
         cfg.oracle.teacher_timeout_s = t;
+        flags.push(("oracle.teacher_timeout_s", "--teacher-timeout"));
     }
-    if let Some(w) = &oracle.w_true {
+    if let Some(w) = &teacher.w_true {
         cfg.oracle.w_true = weights_arg("--w-true", w, &cfg.world.model)?;
+        flags.push(("oracle.w_true", "--w-true"));
     }
-    cfg.validate("command line", "")
+    cfg.validate_from(&Origin {
+        source: &source,
+        text: &text,
+        flags: &flags,
+    })
 }
 
 /// Weights given to `flag` (`--w-true`, `drive --weights`): a file written by `drivepref export`
@@ -251,7 +243,7 @@ pub fn weights_from_export(
             ),
         ));
     }
-    drivepref::config::normalized(&export.w_true)
+    drivepref::reward::normalized(&export.w_true)
         .map(|w| (w, export.w_true.len()))
         .map_err(|m| at("w_true", InputError::new(&shown, m)))
 }

@@ -94,7 +94,7 @@ fn reward(args: &DriveArgs) -> Result<Option<Reward>, CliError> {
     let cfg = resolve(&engine_args, &OracleOverrides::default(), false)?;
     let model = cfg.engine.world.model.name();
     let v = weights_arg("--weights", given, model)?;
-    let w = drivepref::config::normalized(&v).map_err(|e| InputError::flag("--weights", e))?;
+    let w = drivepref::reward::normalized(&v).map_err(|e| InputError::flag("--weights", e))?;
     let (source, said) = if given.contains(',') && !Path::new(given).is_file() {
         (json!({"given": given}), "the given weights".to_string())
     } else {

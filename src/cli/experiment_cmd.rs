@@ -3,7 +3,7 @@
 //! tables and figures written to a directory.
 
 use super::CliError;
-use super::common::{EngineArgs, OracleOverrides, resolve};
+use super::common::{EngineArgs, OracleOverrides, TeacherArgs, resolve};
 use clap::Args;
 use drivepref::config::ValidConfig;
 use drivepref::experiment::{self, Arm, Outcome, Plan, Progress, curves, plots, report};
@@ -17,7 +17,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Args, Debug)]
 pub struct ExperimentArgs {
-    /// Methods to compare, comma-separated: active, non-active, non-synthesis.
+    /// Methods to compare, comma-separated: active (also called synthesis), plausible,
+    /// non-active, non-synthesis.
     #[arg(
         long,
         value_name = "LIST",
@@ -27,19 +28,12 @@ pub struct ExperimentArgs {
     /// Runs per method (run r uses seed S + r - 1 in every arm).
     #[arg(long, value_name = "N", default_value_t = 10)]
     runs: usize,
-    /// Simulated users, comma-separated: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE],
-    /// personas (every built-in persona, one arm each; `drivepref personas` lists them); or one exec:CMD (the rest of the text is the command) [default: the config's, ideal].
+    /// Simulated users, comma-separated: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE]
+    /// (`drivepref personas` lists the names), personas (every built-in persona, one arm each; `drivepref personas` lists them); or one exec:CMD (the rest of the text is the command) [default: the config's, ideal].
     #[arg(long, value_name = "LIST")]
     teacher: Option<String>,
-    /// After each run, the Likert phase with the teacher rating; summary.md pools it per arm.
-    #[arg(long)]
-    likert: bool,
-    /// Seconds to wait for each reply of an exec: teacher [default: 30].
-    #[arg(long, value_name = "SECS")]
-    teacher_timeout: Option<f64>,
-    /// True weights a,b,c,d,e, or a file written by `drivepref export` (default: the config's).
-    #[arg(long, value_name = "W", allow_hyphen_values = true)]
-    w_true: Option<String>,
+    #[command(flatten)]
+    teacher_args: TeacherArgs,
     /// Output directory (default: results/<UTC date-time>/).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -89,9 +83,7 @@ fn parse_list<T>(
 /// The settings to compare, each with its name.
 fn settings(args: &ExperimentArgs) -> Result<Vec<(String, ValidConfig)>, InputError> {
     let overrides = OracleOverrides {
-        w_true: args.w_true.clone(),
-        likert: args.likert,
-        teacher_timeout: args.teacher_timeout,
+        teacher_args: args.teacher_args.clone(),
         ..OracleOverrides::default()
     };
     let Some(list) = &args.presets else {
@@ -146,7 +138,7 @@ fn settings(args: &ExperimentArgs) -> Result<Vec<(String, ValidConfig)>, InputEr
 
 /// Turn the arguments into the plan: settings × teachers × methods (× query spaces).
 fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
-    let range = drivepref::config::ranges::RUNS;
+    let range = experiment::RUNS;
     if !range.contains(args.runs as f64) {
         return Err(InputError::flag(
             "--runs",
@@ -173,11 +165,7 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
             .filter(|&q| q >= 1)
             .ok_or_else(|| format!("`{c}` is not a query number ≥ 1"))
     })?;
-    let methods = parse_list("--methods", &args.methods, |m| {
-        Method::parse(m).ok_or_else(|| {
-            format!("unknown method `{m}`: expected plausible, active (or synthesis), non-active or non-synthesis")
-        })
-    })?;
+    let methods = parse_list("--methods", &args.methods, |m| Method::named(m))?;
     let settings = settings(args)?;
     let first = &settings[0].1;
     let teachers = match &args.teacher {

@@ -1,7 +1,9 @@
 //! `drivepref oracle`: a simulated user answers every query, headless.
 
 use super::CliError;
-use super::common::{EngineArgs, OracleOverrides, create_journal, open_for_resume, resolve};
+use super::common::{
+    EngineArgs, OracleOverrides, TeacherArgs, create_journal, open_for_resume, resolve,
+};
 use clap::Args;
 use drivepref::elicit::Elicitation;
 use drivepref::input_error::InputError;
@@ -17,24 +19,16 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct OracleArgs {
-    /// Query generator: active, non-active or non-synthesis (default: active, config
-    /// oracle.method).
+    /// Query generator: active (also called synthesis), plausible, non-active or
+    /// non-synthesis (default: active, config oracle.method).
     #[arg(long, value_name = "METHOD")]
     method: Option<String>,
-    /// Simulated user: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE] (cautious, sporty,
-    /// lane-keeper) or exec:CMD (a program speaking the JSON Lines protocol) [default: ideal].
+    /// Simulated user: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE] (`drivepref
+    /// personas` lists the names) or exec:CMD (a program speaking the JSON Lines protocol) [default: ideal].
     #[arg(long, value_name = "TEACHER")]
     teacher: Option<String>,
-    /// After the queries, run the Likert phase with the teacher rating each trajectory.
-    #[arg(long)]
-    likert: bool,
-    /// Seconds to wait for each reply of an exec: teacher [default: 30].
-    #[arg(long, value_name = "SECS")]
-    teacher_timeout: Option<f64>,
-    /// True weights a,b,c,d,e (road boundary, lanes, speed, heading, collision), normalised; or
-    /// a file written by `drivepref export` (default: config oracle.w_true, else the world's).
-    #[arg(long, value_name = "W", allow_hyphen_values = true)]
-    w_true: Option<String>,
+    #[command(flatten)]
+    teacher_args: TeacherArgs,
     /// One JSON object per line instead of text.
     #[arg(long)]
     json: bool,
@@ -152,9 +146,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             let overrides = OracleOverrides {
                 method: args.method.clone(),
                 teacher: args.teacher.clone(),
-                w_true: args.w_true.clone(),
-                likert: args.likert,
-                teacher_timeout: args.teacher_timeout,
+                teacher_args: args.teacher_args.clone(),
             };
             let cfg = resolve(&args.engine, &overrides, false)?;
             let engine = Elicitation::new(cfg.engine.clone());

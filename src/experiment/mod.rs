@@ -23,6 +23,9 @@ use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+/// Runs per arm of an experiment (`--runs`).
+pub const RUNS: crate::range::Range = crate::range::Range::closed(1.0, 100_000.0);
+
 /// One arm of the experiment: what is compared.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arm {

@@ -5,6 +5,7 @@ pub mod feature_space;
 pub mod non_active;
 pub mod objective;
 pub mod plausible;
+pub mod settings;
 pub mod synthesis;
 
 use crate::optim;
@@ -163,6 +164,15 @@ impl Method {
             return Some(Method::Active);
         }
         Self::ALL.into_iter().find(|m| m.name() == s)
+    }
+
+    /// A method by name, or the message every face reports for an unknown one.
+    pub fn named(s: &str) -> Result<Self, String> {
+        Self::parse(s).ok_or_else(|| {
+            format!(
+                "unknown method `{s}`: expected plausible, active (or synthesis), non-active or non-synthesis"
+            )
+        })
     }
 }
 

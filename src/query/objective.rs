@@ -40,6 +40,17 @@ impl Acquisition {
         !(self == Acquisition::Information && rule == crate::reward::UpdateRule::Hinge)
     }
 
+    /// An acquisition by name, or the message every face reports for an unknown one.
+    pub fn named(s: &str) -> Result<Self, String> {
+        Self::parse(s).ok_or_else(|| {
+            format!("unknown acquisition `{s}`: expected volume (eq. 9) or information")
+        })
+    }
+
+    /// The message for an acquisition that does not [`fit`](Self::fits) the answer model.
+    pub const MISFIT: &'static str =
+        "information needs posterior.update = \"logistic\": the hinge is not a probability";
+
     /// The value at ψ and its gradient in ψ.
     pub fn evaluate(self, samples: &Samples, model: &AnswerModel, psi: &Weights) -> (f64, Weights) {
         match self {

@@ -6,6 +6,7 @@ pub mod likelihood;
 pub mod posterior;
 pub mod sampler;
 pub mod samples;
+pub mod settings;
 pub mod wire;
 
 pub use alignment::alignment;
@@ -40,4 +41,45 @@ pub fn prior_direction(dim: usize, rng: &mut crate::rng::Stream) -> Weights {
     let w: Weights = std::array::from_fn(|i| if i < dim { rng.normal() } else { 0.0 });
     let n = norm(&w).max(1e-12);
     w.map(|x| x / n)
+}
+
+/// Parse `--w-true`-style text: 5 (paper world) or 6 (road world) comma-separated numbers, not
+/// all zero; normalised. The count is checked against the world when the config is checked.
+pub fn parse_weights(s: &str) -> Result<Weights, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if !(5..=6).contains(&parts.len()) {
+        return Err(format!(
+            "expected 6 comma-separated numbers (road boundary, lanes, speed, heading, collision, \
+             speed deviation; 5 without the last in the paper world), got {}",
+            parts.len()
+        ));
+    }
+    let mut w = Vec::with_capacity(parts.len());
+    for p in &parts {
+        w.push(
+            p.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("`{p}` is not a number"))?,
+        );
+    }
+    normalized(&w)
+}
+
+/// Five or six finite weights, not all zero, scaled to unit norm.
+pub fn normalized(w: &[f64]) -> Result<Weights, String> {
+    let arr: Weights = wire::from_slice(w)
+        .map_err(|_| format!("needs 6 weights (5 in the paper world), got {}", w.len()))?;
+    if arr.iter().any(|x| !x.is_finite()) {
+        return Err("weights must be finite numbers".into());
+    }
+    // Scaled by the largest entry first, so that [1e300, 0, 0, 1e300, 0] is not lost to an
+    // overflowing norm.
+    let largest = arr.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if largest == 0.0 {
+        return Err("weights must not all be zero".into());
+    }
+    let scaled = arr.map(|x| x / largest);
+    let n = norm(&scaled);
+    Ok(scaled.map(|x| x / n))
 }

@@ -6,6 +6,7 @@ pub mod exec;
 pub mod persona;
 pub mod protocol;
 pub mod seen;
+pub mod settings;
 mod teaching;
 
 pub use persona::{Persona, Rule, Taste};

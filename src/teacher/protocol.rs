@@ -151,7 +151,7 @@ pub fn parse_rating(line: &str) -> Option<u8> {
     v.get("rating")?
         .as_u64()
         .and_then(|r| u8::try_from(r).ok())
-        .filter(|r| crate::session::RATING_SCALE.contains(r))
+        .filter(|r| crate::likert::RATING_SCALE.contains(r))
 }
 
 /// `line` as quoted in an error message: at most 60 characters.

@@ -386,7 +386,7 @@ impl App {
         let Some(rating) = c
             .to_digit(10)
             .and_then(|d| u8::try_from(d).ok())
-            .filter(|d| crate::session::RATING_SCALE.contains(d))
+            .filter(|d| crate::likert::RATING_SCALE.contains(d))
         else {
             return Vec::new();
         };

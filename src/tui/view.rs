@@ -341,7 +341,7 @@ fn draw_likert(app: &App, frame: &mut Frame, area: Rect, i: usize) {
         Line::raw("1 = not at all ... 7 = exactly"),
         Line::raw(""),
     ];
-    let scale: String = crate::session::RATING_SCALE
+    let scale: String = crate::likert::RATING_SCALE
         .map(|k| {
             if app.ratings.get(i).copied().flatten() == Some(k) {
                 format!("[{k}]")

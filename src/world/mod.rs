@@ -23,6 +23,7 @@ pub mod road;
 pub mod road_features;
 pub mod scenario;
 pub mod scenario_file;
+pub mod settings;
 pub mod trajectory;
 
 pub use bounds::Bounds;

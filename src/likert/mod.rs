@@ -1,11 +1,14 @@
 //! The Likert phase of the usability study (Sec. VII): for each test scenario, the human car's
 //! trajectory optimal for the learned w* = E[w] and for two perturbations, rated 1–7 blind.
 
+pub mod record;
+pub use crate::plot_frame::Visibility;
+pub use record::{LikertRecord, RATING_SCALE};
+
 use crate::optim;
 use crate::plan::plan_drive;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
-use crate::session::LikertRecord;
 use crate::world::scenario::NamedScenario;
 use crate::world::{Bounds, Control, HORIZON, Trajectory, World};
 
@@ -64,28 +67,7 @@ pub const MAX_DRAWS: usize = 30;
 /// visibly (measured: every w1 item of a 2-answer session stayed within 0.03).
 pub const DRAWS_PER_LEVEL: usize = 10;
 
-/// When a perturbed item counts as looking different from the scenario's other items.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Visibility {
-    /// Its trajectory comes [`VISIBLE_DISTANCE`] from w*'s somewhere (journal formats 1–3).
-    Distance,
-    /// That, and at some step your car is drawn in another cell of the smallest rating screen
-    /// ([`crate::plot_frame::LIKERT_REFERENCE_GRID`]) than in every item of its scenario so far
-    /// (w*'s, and for w2 also w1's): no two items of a scenario look the same (format 4 on).
-    #[default]
-    Cells,
-}
-
 impl Visibility {
-    /// The rule the Likert phase of a journal of `format` was built with.
-    pub fn for_format(format: u32) -> Self {
-        if format < 4 {
-            Visibility::Distance
-        } else {
-            Visibility::Cells
-        }
-    }
-
     /// Whether `t` looks different from `base` (w*'s) and from every one of `shown`.
     fn distinct(self, t: &Trajectory, base: &Trajectory, shown: &[&Trajectory]) -> bool {
         if t.max_distance(base) < VISIBLE_DISTANCE {

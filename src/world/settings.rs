@@ -1,0 +1,84 @@
+//! The `[world]` section of `config.toml`: which world, its time step and friction, and each
+//! world's default true reward (`oracle.w_true` when none is given).
+
+use super::{Dynamics, FEATURE_DIM, Road, World, WorldModel};
+use crate::range::Range;
+use crate::setting::{SettingError, within};
+use serde::{Deserialize, Serialize};
+
+/// The original code's w_true (auto.py `W`) in the paper's order: road boundary, lanes, speed,
+/// heading, collision (the paper world's five; the sixth entry is the padding 0).
+pub const PAPER_W_TRUE: [f64; FEATURE_DIM] = [
+    -0.09797175,
+    0.16396617,
+    -0.11460562,
+    0.87186561,
+    -0.43615655,
+    0.0,
+];
+
+/// The road world's default w_true: a driver who stays on the road and in a lane centre, drives
+/// along the road at a moderate speed a little above 0.5, and keeps clear of the other car
+/// (road boundary, lanes, speed, heading, collision, speed deviation; normalised when checked).
+pub const ROAD_W_TRUE: [f64; FEATURE_DIM] = [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4];
+
+/// The default w_true of a world, as written in config.toml.
+pub fn default_w_true(model: WorldModel) -> [f64; FEATURE_DIM] {
+    match model {
+        WorldModel::Paper => PAPER_W_TRUE,
+        WorldModel::Road => ROAD_W_TRUE,
+    }
+}
+
+/// Seconds per step (the original 0.2).
+pub const DT: Range = Range::above(0.0, 1.0);
+/// Friction α of eq. 17.
+pub const FRICTION: Range = Range::closed(0.0, 10.0);
+
+/// `[world]` as written (unchecked).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WorldSection {
+    /// `road` (drivepref's default) or `paper` (the original world, exactly). A journal of
+    /// format 1 (before the road world) has no `model` key: it is the paper's
+    /// ([`crate::config::Config::upgrade_from_format`]).
+    pub model: String,
+    pub dt: f64,
+    pub friction: f64,
+}
+
+impl Default for WorldSection {
+    fn default() -> Self {
+        let d = Dynamics::default();
+        WorldSection {
+            model: WorldModel::Road.name().into(),
+            dt: d.dt,
+            friction: d.friction,
+        }
+    }
+}
+
+impl WorldSection {
+    /// The world these settings describe, every value in its range.
+    pub fn check(&self) -> Result<World, SettingError> {
+        let model = WorldModel::parse(&self.model).ok_or_else(|| {
+            SettingError::new(
+                "model",
+                format!(
+                    "unknown world model `{}`: expected road or paper",
+                    self.model
+                ),
+            )
+        })?;
+        within("dt", self.dt, DT)?;
+        within("friction", self.friction, FRICTION)?;
+        Ok(World {
+            model,
+            dynamics: Dynamics {
+                dt: self.dt,
+                friction: self.friction,
+            },
+            road: Road::default(),
+        })
+    }
+}
