@@ -39,11 +39,13 @@ fn posterior_after(cfg: &EngineConfig, n: usize) -> Posterior {
     let _ = oracle::run(
         &mut e,
         &mut teacher,
-        &default_w_true(cfg.world.model),
-        n,
         &mut drivepref::session::NullLog,
-        None,
-        None,
+        &drivepref::oracle::Run {
+            w_true: &default_w_true(cfg.world.model),
+            queries: n,
+            already_shown: None,
+            relative: None,
+        },
         |_, _| std::ops::ControlFlow::Continue(()),
     );
     e.posterior().clone()
@@ -194,11 +196,13 @@ fn tui_latency(c: &mut Criterion) {
         let _ = oracle::run(
             &mut e,
             &mut teacher,
-            &w_true,
-            10,
             &mut drivepref::session::NullLog,
-            None,
-            None,
+            &drivepref::oracle::Run {
+                w_true: &w_true,
+                queries: 10,
+                already_shown: None,
+                relative: None,
+            },
             |_, _| std::ops::ControlFlow::Continue(()),
         );
         let history: Vec<_> = e.history().map(|(q, a)| (q.clone(), a)).collect();

@@ -7,10 +7,9 @@ use crate::likert::optimal_trajectory;
 use crate::optim;
 use crate::reward::Weights;
 use crate::teacher::protocol::Drive;
-use crate::world::car::STOP_SMOOTHING;
 use crate::world::features::reward;
 use crate::world::scenario::NamedScenario;
-use crate::world::{Bounds, Control, Features, HORIZON, Trajectory, World, WorldModel};
+use crate::world::{Bounds, Control, Features, HORIZON, Trajectory, World};
 use serde::Serialize;
 use serde::ser::Serializer;
 
@@ -97,7 +96,7 @@ impl WorldInfo {
             dt: world.dynamics.dt,
             friction: world.dynamics.friction,
             horizon: HORIZON,
-            stop_smoothing: (world.model == WorldModel::Road).then_some(STOP_SMOOTHING),
+            stop_smoothing: world.stop_smoothing(),
             features: world.feature_keys().to_vec(),
             feature_names: world.feature_names().to_vec(),
         }

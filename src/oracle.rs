@@ -123,26 +123,41 @@ pub fn both_bad(world: &crate::world::World, query: &Query) -> bool {
         && touches_or_leaves(&world.road, &t.b.states, &t.other.states)
 }
 
-/// Ask `teacher` until `engine` holds `queries` answers. Each query and answer is recorded in
-/// `log` (flushed) before `on_step` reports it; the caller records the end ([`record_end`]),
-/// after a Likert phase if there is one. `already_shown` is a query the log holds unanswered
-/// (a resumed session): when the engine regenerates it, it is not recorded twice.
+/// One headless run, as [`run`] is asked to make it.
+#[derive(Clone, Copy)]
+pub struct Run<'a> {
+    /// The hidden true weights m (eq. 18) is measured against.
+    pub w_true: &'a Weights,
+    /// Ask until the engine holds this many answers.
+    pub queries: usize,
+    /// A query the log holds unanswered (a resumed session): when the engine regenerates it,
+    /// it is not recorded twice.
+    pub already_shown: Option<&'a Query>,
+    /// When to measure the relative reward of the posterior mean (None: never).
+    pub relative: Option<RelativeSchedule<'a>>,
+}
+
+/// Ask `teacher` until `engine` holds `plan.queries` answers. Each query and answer is recorded
+/// in `log` (flushed) before `on_step` reports it; the caller records the end ([`record_end`]),
+/// after a Likert phase if there is one.
 ///
 /// `on_step` may return `ControlFlow::Break` to stop early (Ctrl-C in an experiment); the run
 /// then ends without an `end` event, as an interrupted session does, and the summary covers the
-/// answers given. With `relative`, the relative reward of the posterior mean is measured as its
-/// schedule says.
-#[allow(clippy::too_many_arguments)]
+/// answers given. With `plan.relative`, the relative reward of the posterior mean is measured
+/// as its schedule says.
 pub fn run(
     engine: &mut Elicitation,
     teacher: &mut Teaching,
-    w_true: &Weights,
-    queries: usize,
     log: &mut dyn SessionLog,
-    already_shown: Option<&Query>,
-    relative: Option<RelativeSchedule<'_>>,
+    plan: &Run<'_>,
     mut on_step: impl FnMut(&StepReport, &Elicitation) -> ControlFlow<()>,
 ) -> Result<Summary, RunError> {
+    let Run {
+        w_true,
+        queries,
+        already_shown,
+        relative,
+    } = *plan;
     let mut times = Vec::with_capacity(queries);
     let mut bad = 0usize;
     let mut last_relative: Option<RelativeReward> = None;

@@ -10,9 +10,7 @@ use crate::optim::{self, maximize_in_box};
 use crate::reward::Weights;
 use crate::rng::{Purpose, Stream};
 use crate::world::features::reward;
-use crate::world::{
-    Bounds, CONTROL_DIM, Control, HORIZON, Scenario, World, WorldModel, lift, value,
-};
+use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Scenario, World, lift, value};
 use nalgebra::{Const, U1};
 use num_dual::DualSVec64;
 
@@ -300,7 +298,7 @@ pub fn plan_drive(
 ) -> [Control<f64>; HORIZON] {
     let search = robust_search(world, bounds, scenario, w, None, settings);
     let best = search.best;
-    if world.model != WorldModel::Road || !touches(world, scenario, &best.0) {
+    if !world.has_limits() || !touches(world, scenario, &best.0) {
         return best.0;
     }
     // The screened results, and the starts themselves (a start that brakes may keep clear where

@@ -208,7 +208,7 @@ fn no_input_makes_a_parser_panic() {
             toml::from_str(&text).ok()
         };
         if let Some(e) = parsed {
-            let _ = drivepref::config::normalized(&e.w_true);
+            let _ = drivepref::reward::normalized(&e.w_true);
         }
     });
     println!(

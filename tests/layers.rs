@@ -119,9 +119,9 @@ fn violations(edges: &Edges) -> Vec<String> {
     let mut bad = Vec::new();
     for ((from, to), at) in edges {
         match (layer_of(from), layer_of(to)) {
-            (Some(a), Some(b)) if b > a => {
-                bad.push(format!("{at}: `{from}` (layer {a}) uses `{to}` (layer {b}), above it"))
-            }
+            (Some(a), Some(b)) if b > a => bad.push(format!(
+                "{at}: `{from}` (layer {a}) uses `{to}` (layer {b}), above it"
+            )),
             (None, _) => bad.push(format!("{at}: `{from}` is in no layer of tests/layers.rs")),
             (_, None) => bad.push(format!("{at}: `{to}` is in no layer of tests/layers.rs")),
             _ => {}
@@ -184,11 +184,15 @@ fn the_check_catches_an_upward_arrow_and_a_circle() {
         file("world", "use crate::tui::App;\n"),
         file("config", "use crate::{session::Header, reward};\n"),
         file("session", "fn f() { crate::config::Config::default(); }\n"),
-        file("reward", "// crate::tui in a comment\n#[cfg(test)]\nuse crate::tui;\n"),
+        file(
+            "reward",
+            "// crate::tui in a comment\n#[cfg(test)]\nuse crate::tui;\n",
+        ),
     ];
     let bad = violations(&edges_of(&files));
     assert!(
-        bad.iter().any(|b| b.contains("`world` (layer 1) uses `tui`")),
+        bad.iter()
+            .any(|b| b.contains("`world` (layer 1) uses `tui`")),
         "{bad:?}"
     );
     assert!(

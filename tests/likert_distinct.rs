@@ -77,11 +77,13 @@ fn no_two_items_of_a_scenario_are_drawn_alike() {
                         drivepref::oracle::run(
                             &mut engine,
                             &mut teaching,
-                            &w_true,
-                            20,
                             &mut NullLog,
-                            None,
-                            None,
+                            &drivepref::oracle::Run {
+                                w_true: &w_true,
+                                queries: 20,
+                                already_shown: None,
+                                relative: None,
+                            },
                             |_, _| std::ops::ControlFlow::Continue(()),
                         )
                         .expect("a run");

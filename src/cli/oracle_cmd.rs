@@ -206,25 +206,22 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
     let mut out = stdout.lock();
     let mut write_error: Option<std::io::Error> = None;
     let json = args.json;
-    let summary = oracle::run(
-        &mut engine,
-        &mut teaching,
-        &cfg.oracle.w_true,
-        cfg.oracle.queries,
-        log.as_mut(),
-        pending.as_ref(),
-        Some(RelativeSchedule {
+    let run = oracle::Run {
+        w_true: &cfg.oracle.w_true,
+        queries: cfg.oracle.queries,
+        already_shown: pending.as_ref(),
+        relative: Some(RelativeSchedule {
             reference: &relative,
             every: oracle::RELATIVE_EVERY,
             also_at: &[],
         }),
-        |step, _| {
-            if write_error.is_none() {
-                write_error = print_step(&mut out, json, step).err();
-            }
-            std::ops::ControlFlow::Continue(())
-        },
-    )
+    };
+    let summary = oracle::run(&mut engine, &mut teaching, log.as_mut(), &run, |step, _| {
+        if write_error.is_none() {
+            write_error = print_step(&mut out, json, step).err();
+        }
+        std::ops::ControlFlow::Continue(())
+    })
     .map_err(run_error)?;
     if let Some(e) = write_error {
         return Err(super::output_error(e));

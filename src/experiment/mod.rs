@@ -259,20 +259,23 @@ fn run_one(
     let mut relative = Vec::with_capacity(plan.queries);
     let mut disagreements = 0usize;
     let mut both_bad = 0usize;
-    let summary = oracle::run(
-        &mut engine,
-        &mut teaching,
-        &a.w_true,
-        plan.queries,
-        &mut NullLog,
-        None,
+    let spec = oracle::Run {
+        w_true: &a.w_true,
+        queries: plan.queries,
+        already_shown: None,
         // At the checkpoints and the last answer only: each measurement plans every scenario
         // three times (robust planner), which would double a 200-run experiment's time.
-        Some(oracle::RelativeSchedule {
+        relative: Some(oracle::RelativeSchedule {
             reference,
             every: 0,
             also_at: &plan.checkpoints,
         }),
+    };
+    let summary = oracle::run(
+        &mut engine,
+        &mut teaching,
+        &mut NullLog,
+        &spec,
         |step: &oracle::StepReport, _| {
             m.push(step.m);
             ms.push(step.ms);
@@ -390,19 +393,16 @@ mod tests {
         };
         let mut teaching =
             Teaching::start(&Teacher::Ideal, &e.config().world, plan_of_teacher).unwrap();
-        oracle::run(
-            &mut e,
-            &mut teaching,
-            &PAPER_W_TRUE,
-            4,
-            &mut NullLog,
-            None,
-            None,
-            |s, _| {
-                m.push(s.m);
-                ControlFlow::Continue(())
-            },
-        )
+        let run = oracle::Run {
+            w_true: &PAPER_W_TRUE,
+            queries: 4,
+            already_shown: None,
+            relative: None,
+        };
+        oracle::run(&mut e, &mut teaching, &mut NullLog, &run, |s, _| {
+            m.push(s.m);
+            ControlFlow::Continue(())
+        })
         .unwrap();
         assert_eq!(out.results[3].m, m);
     }

@@ -288,7 +288,7 @@ pub fn random_query(
 ) -> QueryVars<f64> {
     use crate::world::limits::{is_plausible, scenario_is_plausible};
     let first = random_vars(bounds, rng);
-    if world.model == crate::world::WorldModel::Paper {
+    if !world.has_limits() {
         return first;
     }
     let ok = |v: &QueryVars<f64>| {

@@ -153,7 +153,7 @@ impl Drive {
         controls: [Control<f64>; HORIZON],
     ) -> Option<Self> {
         let human = scenario.human_trajectory(world, &controls);
-        let in_pane = world.model == crate::world::WorldModel::Paper
+        let in_pane = !world.has_limits()
             || human
                 .states
                 .iter()
@@ -274,7 +274,7 @@ impl QueryGenerator for PlausibleDrives {
             answers: ctx.answers,
         };
         let mut screened: Vec<Pick> = Vec::new();
-        let paper = ctx.world.model == crate::world::WorldModel::Paper;
+        let paper = !ctx.world.has_limits();
         for (s, entry) in library.iter().enumerate() {
             let votes = &votes[s];
             let other = entry.scenario.other_trajectory(ctx.world);

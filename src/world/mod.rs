@@ -84,6 +84,26 @@ impl World {
         self.model.feature_keys()
     }
 
+    /// Whether the world has limits beyond the box of its variables (the road world's
+    /// [`limits`]: cars never reverse, contact is a hard limit of a planned drive, a query's
+    /// scenario and drives must be plausible). The paper's world has none: its queries are
+    /// drawn and planned as the original code does.
+    pub fn has_limits(&self) -> bool {
+        match self.model {
+            WorldModel::Paper => false,
+            WorldModel::Road => true,
+        }
+    }
+
+    /// The smoothing ε of the dynamics' stop (`v ← (v + √(v² + ε²))/2`), in a world whose cars
+    /// never reverse; None where they may.
+    pub fn stop_smoothing(&self) -> Option<f64> {
+        match self.model {
+            WorldModel::Paper => None,
+            WorldModel::Road => Some(car::STOP_SMOOTHING),
+        }
+    }
+
     /// The box of every query variable in this world.
     pub fn bounds(&self) -> Bounds {
         match self.model {
