@@ -2,6 +2,19 @@
 //! (or a given) w planned in named scenarios by [`crate::likert::optimal_trajectory`] (the
 //! Likert phase's planner, [`crate::plan::plan_drive`]), with Φ and w·Φ of each drive, and the
 //! `drivepref-drive/1` document that carries them elsewhere (README, "drivepref drive").
+//!
+//! ```
+//! use drivepref::drive::drive;
+//! use drivepref::world::World;
+//! use drivepref::world::scenario_file::builtin_scenarios;
+//! let world = World::paper();
+//! let w = drivepref::world::settings::PAPER_W_TRUE;
+//! let settings = drivepref::query::SynthesisConfig::default().planner;
+//! let d = drive(&world, &world.bounds(), &builtin_scenarios()[0], &w, &settings);
+//! // R = w·Φ.
+//! let r: f64 = w.iter().zip(&d.features).map(|(a, b)| a * b).sum();
+//! assert!((r - d.reward).abs() < 1e-9);
+//! ```
 
 use crate::likert::optimal_trajectory;
 use crate::optim;

@@ -1,5 +1,18 @@
 //! The learning loop of Alg. 1 as a value you step: sample, generate a query, take an answer,
 //! update. Every face (TUI, headless oracle, replay, experiments) drives this one loop.
+//!
+//! ```
+//! use drivepref::elicit::{Elicitation, EngineConfig};
+//! use drivepref::reward::Answer;
+//! // The paper's method in the paper's world: ask, answer, and the posterior moves.
+//! let mut engine = Elicitation::new(EngineConfig::paper());
+//! let query = engine.next_query().clone();
+//! assert!(query.query_vars().is_some());
+//! engine.answer(Answer::A);
+//! assert_eq!(engine.answers(), 1);
+//! assert!(engine.undo().is_some());
+//! assert_eq!(engine.answers(), 0);
+//! ```
 
 use crate::plot_frame::Visibility;
 use crate::query::{

@@ -1,4 +1,10 @@
 //! Errors in what a user gave us (files and flags), reported with the file, line and key.
+//!
+//! ```
+//! use drivepref::input_error::InputError;
+//! let e = InputError::new("c.toml", "must be in (0, 1], got 5").at_line(3).with_key("world.dt");
+//! assert_eq!(e.to_string(), "c.toml:3: world.dt: must be in (0, 1], got 5");
+//! ```
 
 use std::fmt;
 

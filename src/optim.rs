@@ -7,6 +7,13 @@
 //!
 //! The problem caches the last evaluation (argmin asks for cost and gradient separately) and
 //! remembers the best point seen, so a line-search failure still returns the best point.
+//!
+//! ```
+//! // The settings every L-BFGS run of drivepref takes; the planner's cap is 50 iterations.
+//! let planner = drivepref::query::SynthesisConfig::default().planner;
+//! assert_eq!(planner.max_iters, 50);
+//! assert!(planner.tol_grad > 0.0);
+//! ```
 
 use argmin::core::{CostFunction, Error, Executor, Gradient};
 use argmin::solver::linesearch::MoreThuenteLineSearch;

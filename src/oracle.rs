@@ -1,4 +1,22 @@
 //! A simulated user driving the learning loop: the paper's simulation experiment, one run.
+//!
+//! ```
+//! use drivepref::elicit::{Elicitation, EngineConfig};
+//! use drivepref::oracle::{self, Run};
+//! use drivepref::session::NullLog;
+//! use drivepref::teacher::{Teacher, Teaching, TeachingPlan};
+//! use drivepref::world::settings::PAPER_W_TRUE;
+//! let mut engine = Elicitation::new(EngineConfig::paper());
+//! let plan = TeachingPlan { queries: 3, likert: false, timeout: std::time::Duration::from_secs(1) };
+//! let mut teacher = Teaching::start(&Teacher::Ideal, &engine.config().world, plan).unwrap();
+//! let run = Run { w_true: &PAPER_W_TRUE, queries: 3, already_shown: None, relative: None };
+//! let summary = oracle::run(&mut engine, &mut teacher, &mut NullLog, &run, |_, _| {
+//!     std::ops::ControlFlow::Continue(())
+//! })
+//! .unwrap();
+//! assert_eq!(summary.queries, 3);
+//! assert!((-1.0..=1.0).contains(&summary.m));
+//! ```
 
 use crate::elicit::Elicitation;
 use crate::likert::{Condition, LikertItem, LikertStats, build_items};
@@ -103,7 +121,7 @@ pub struct Summary {
     pub median_ms: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub p95_ms: Option<f64>,
-    /// The posterior mean E[w] after the last answer (normalised), the learned w*.
+    /// The posterior mean E\[w\] after the last answer (normalised), the learned w*.
     #[serde(with = "crate::reward::wire")]
     pub w_mean: Weights,
     /// The share of this run's queries whose both options touch the other car or leave the
@@ -268,7 +286,7 @@ impl LikertReport {
     }
 }
 
-/// The Likert phase with `teacher` rating each item of `scenarios` for the learned w* = E[w]
+/// The Likert phase with `teacher` rating each item of `scenarios` for the learned w* = E\[w\]
 /// (Sec. VII), every rating recorded in `log` before the next is asked. `resumed` is what a
 /// resumed journal already holds of the phase: whether it began (its `phase` event is written)
 /// and the ratings given, which must be the first items, in order, and are not asked again.

@@ -5,6 +5,19 @@
 //! given w (relative reward, and the defaults' synthesis starts); [`plan_drive`] is what the car
 //! drives for a w (the Likert phase): the robust plan, with contact a hard limit in the road
 //! world.
+//!
+//! ```
+//! use drivepref::plan::{plan_drive, touches};
+//! use drivepref::world::World;
+//! use drivepref::world::scenario_file::builtin_scenarios;
+//! use drivepref::world::settings::ROAD_W_TRUE;
+//! let world = World::road();
+//! let scenario = &builtin_scenarios()[0].scenario;
+//! let settings = drivepref::query::SynthesisConfig::default().planner;
+//! let w = drivepref::reward::normalized(&ROAD_W_TRUE).unwrap();
+//! let u = plan_drive(&world, &world.bounds(), scenario, &w, &settings);
+//! assert!(!touches(&world, scenario, &u));
+//! ```
 
 use crate::optim::{self, maximize_in_box};
 use crate::reward::Weights;
@@ -156,7 +169,7 @@ pub const POLISHED: usize = 8;
 pub const POLISH_ITERS: u64 = 200;
 
 /// The robust planner's starts: zero controls, `hint` (e.g. the last solution), the manoeuvre
-/// grid [`STEER_SHAPES`] × [`ACCEL_LEVELS`], and [`RANDOM_STARTS`] fixed random ones.
+/// grid `STEER_SHAPES` × `ACCEL_LEVELS`, and [`RANDOM_STARTS`] fixed random ones.
 pub fn robust_starts(
     bounds: &Bounds,
     hint: Option<&[Control<f64>; HORIZON]>,

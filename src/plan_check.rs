@@ -1,6 +1,16 @@
 //! How often the planner reaches the best trajectory: the robust planner ([`plan_robust`])
 //! against the best of 64 uniformly random L-BFGS starts, for random unit weights in every test
 //! scenario (`drivepref plan-check`).
+//!
+//! ```no_run
+//! use drivepref::plan_check::plan_check;
+//! use drivepref::world::World;
+//! use drivepref::world::scenario_file::builtin_scenarios;
+//! let world = World::road();
+//! let settings = drivepref::query::SynthesisConfig::default().planner;
+//! let check = plan_check(&world, &world.bounds(), &builtin_scenarios(), 2, 1, &settings);
+//! assert_eq!(check.pairs, 20);
+//! ```
 
 use crate::optim;
 use crate::plan::{plan, plan_robust, reward_of};

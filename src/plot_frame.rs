@@ -2,6 +2,13 @@
 //! and the cell a point falls in on a grid of `cols` × `rows`. The TUI draws with it
 //! (`tui::lane_plot`), and the Likert phase asks it whether two drives would be drawn alike
 //! (`likert::Visibility::Cells`); nothing here knows a terminal.
+//!
+//! ```
+//! use drivepref::plot_frame::{Visibility, col};
+//! assert_eq!(Visibility::for_format(3), Visibility::Distance);
+//! assert_eq!(Visibility::for_format(4), Visibility::Cells);
+//! assert!(col(0.0, 40).is_some());
+//! ```
 
 use crate::world::{HORIZON, Trajectory};
 

@@ -1,5 +1,12 @@
 //! The range of a value a file or flag may hold (config settings, scenario starts): checked
 //! before anything runs, and written the same way in every error message.
+//!
+//! ```
+//! use drivepref::range::Range;
+//! let dt = Range::above(0.0, 1.0);
+//! assert!(dt.contains(0.2) && !dt.contains(0.0) && !dt.contains(f64::NAN));
+//! assert_eq!(dt.to_string(), "(0, 1]");
+//! ```
 
 /// A range of values: `[lo, hi]`, or `(lo, hi]` when `open_below`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,6 +6,18 @@
 //!
 //! Every trajectory comes from the robust planner. m (eq. 18) measures the angle to w_true; r
 //! measures the consequence, which is what a person riding in the car feels.
+//!
+//! ```no_run
+//! use drivepref::relative::RelativeReference;
+//! use drivepref::world::World;
+//! use drivepref::world::scenario_file::builtin_scenarios;
+//! let world = World::road();
+//! let w = drivepref::reward::normalized(&drivepref::world::settings::ROAD_W_TRUE).unwrap();
+//! let settings = drivepref::query::SynthesisConfig::default().planner;
+//! let reference = RelativeReference::new(&world, &world.bounds(), &builtin_scenarios(), &w, &settings);
+//! // The truth scores 1 against itself.
+//! assert!(reference.score(&w).mean.is_some_and(|r| r > 0.999));
+//! ```
 
 use crate::optim;
 use crate::plan::{plan_quick, plan_robust, reward_of};
@@ -23,7 +35,7 @@ use serde::Serialize;
 /// r = 6722: its ξ_true scored 2e-6, barely above ξ_worst, the estimate's 0.16). A ratio against
 /// such a reference measures the planner, not the estimate, so it is not reported; nor is it
 /// where ξ_true and ξ_worst score the same (no scale). A reward past an end by no more than
-/// rounding ([`tolerance`]) is that end.
+/// rounding (`tolerance`) is that end.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RelativeReward {
     /// r per scenario, in the scenarios' order (None: undefined there).

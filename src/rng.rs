@@ -8,6 +8,13 @@
 //!
 //! Uniform and Gaussian variates are computed here from raw 64-bit outputs (not by `rand_distr`),
 //! so their values cannot change with a dependency upgrade.
+//!
+//! ```
+//! use drivepref::rng::{Purpose, Stream};
+//! // A stream is named by (seed, purpose, index): the same name gives the same draws.
+//! let (mut a, mut b) = (Stream::new(1, Purpose::Run, 0), Stream::new(1, Purpose::Run, 0));
+//! assert_eq!(a.uniform(), b.uniform());
+//! ```
 
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;

@@ -1,4 +1,10 @@
 //! Small statistics helpers.
+//!
+//! ```
+//! use drivepref::stats::{mean_sd, median};
+//! assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+//! assert_eq!(mean_sd(&[1.0, 3.0]).0, 2.0);
+//! ```
 
 /// The q-quantile (0 ≤ q ≤ 1) by linear interpolation between order statistics; NaN if empty.
 pub fn quantile(values: &[f64], q: f64) -> f64 {

@@ -1,6 +1,12 @@
 //! The `[tui]` section of `config.toml`: an interactive session's length, its lane-plot
 //! renderer and when to suggest stopping. Plain settings, no terminal code: the TUI reads the
 //! checked [`TuiConfig`].
+//!
+//! ```
+//! use drivepref::tui_settings::TuiSection;
+//! let bad = TuiSection { plot: "sixel".into(), ..TuiSection::default() };
+//! assert_eq!(bad.check().unwrap_err().key, "plot");
+//! ```
 
 use crate::range::Range;
 use crate::setting::{QUERIES, SettingError, within};

@@ -4,6 +4,12 @@
 //!
 //! The faces: [`report`] writes `m.csv` and `summary.md`, [`plots`] the two SVG figures. The
 //! command line (progress bar, Ctrl-C) lives in the binary.
+//!
+//! ```
+//! // Run r of every arm uses the seed S + r - 1: arms are paired by run.
+//! assert!(drivepref::experiment::RUNS.contains(10.0));
+//! assert!(!drivepref::experiment::RUNS.contains(0.0));
+//! ```
 
 pub mod curves;
 pub mod plots;

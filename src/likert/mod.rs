@@ -1,5 +1,11 @@
 //! The Likert phase of the usability study (Sec. VII): for each test scenario, the human car's
-//! trajectory optimal for the learned w* = E[w] and for two perturbations, rated 1–7 blind.
+//! trajectory optimal for the learned w* = E\[w\] and for two perturbations, rated 1–7 blind.
+//!
+//! ```
+//! use drivepref::likert::{Condition, RATING_SCALE};
+//! assert_eq!(RATING_SCALE, 1..=7);
+//! assert_eq!(Condition::parse("w*"), Some(Condition::Learned));
+//! ```
 
 pub mod record;
 pub use crate::plot_frame::Visibility;
@@ -15,7 +21,7 @@ use crate::world::{Bounds, Control, HORIZON, Trajectory, World};
 /// The three conditions of the study.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Condition {
-    /// w* = E[w], the learned weights.
+    /// w* = E\[w\], the learned weights.
     Learned,
     /// w1 = w* + N(0, (0.1‖w*‖)²), the noise doubled until visible: a slight perturbation.
     Slight,

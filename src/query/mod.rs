@@ -1,4 +1,11 @@
 //! Query generation: the paper's active synthesis (Sec. IV) and its two baselines (Sec. VI).
+//!
+//! ```
+//! use drivepref::query::{Acquisition, Method};
+//! assert_eq!(Method::named("synthesis"), Ok(Method::Active));
+//! assert!(Method::named("passive").unwrap_err().starts_with("unknown method `passive`"));
+//! assert_eq!(Acquisition::named("volume"), Ok(Acquisition::Volume));
+//! ```
 
 pub mod discrete;
 pub mod feature_space;

@@ -1,4 +1,11 @@
 //! The posterior over reward weights w (Sec. III): prior, answers, update rules, sampler, metric.
+//!
+//! ```
+//! use drivepref::reward::{normalized, parse_weights};
+//! let w = parse_weights("0, 0, 0, 2, 0").unwrap();
+//! assert_eq!(w, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+//! assert!(normalized(&[0.0; 5]).is_err());
+//! ```
 
 pub mod alignment;
 pub mod answer_model;

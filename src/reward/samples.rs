@@ -35,7 +35,7 @@ impl Samples {
         (b / n, d / n)
     }
 
-    /// E[w].
+    /// E\[w\].
     pub fn mean(&self) -> Weights {
         let n = self.w.len().max(1) as f64;
         let mut m = [0.0; W_DIM];
@@ -52,7 +52,7 @@ impl Samples {
         self.mean_and_sd().1
     }
 
-    /// E[w] and the per-weight standard deviation, from one mean.
+    /// E\[w\] and the per-weight standard deviation, from one mean.
     pub fn mean_and_sd(&self) -> (Weights, Weights) {
         let m = self.mean();
         let n = self.w.len().max(2) as f64 - 1.0;

@@ -30,7 +30,7 @@ pub struct Export {
     pub schema: String,
     /// Answers the posterior holds: A, B or equal (skips and reference answers excluded).
     pub answers: usize,
-    /// E[w] normalised to unit length, in the paper's order: usable as `--w-true FILE` or as
+    /// E\[w\] normalised to unit length, in the paper's order: usable as `--w-true FILE` or as
     /// `[oracle] w_true` in a config.
     pub w_true: Vec<f64>,
     /// Per feature, in the paper's order: posterior mean and standard deviation of w.

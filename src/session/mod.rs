@@ -1,5 +1,12 @@
 //! Sessions that lose nothing: the JSON Lines journal (append + flush + fsync per event),
 //! reading it back (a torn last line is tolerated), rebuilding and verifying, and export.
+//!
+//! ```
+//! use drivepref::session::reader::parse_journal;
+//! // A journal without its header line is refused, naming the file and the line.
+//! let e = parse_journal("s.jsonl", b"{\"type\":\"end\"}\n").unwrap_err();
+//! assert!(e.to_string().starts_with("s.jsonl:1"), "{e}");
+//! ```
 
 pub mod event;
 pub mod export;

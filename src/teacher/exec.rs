@@ -3,7 +3,7 @@
 //!
 //! Three threads keep the conversation bounded in time and memory, whatever the teacher does:
 //! a writer (so a teacher that never reads its input makes a write time out instead of blocking
-//! the run), a reader (lines of at most [`MAX_REPLY_BYTES`], at most [`QUEUED_LINES`] of them
+//! the run), a reader (lines of at most [`MAX_REPLY_BYTES`], at most `QUEUED_LINES` of them
 //! waiting: a teacher that writes without end fills the queue and then blocks, it cannot grow
 //! drivepref's memory) and a waiter (the teacher's exit is noticed when it happens, even while a
 //! process it started still holds its output open).

@@ -1,6 +1,13 @@
 //! Simulated users ("teachers"): the paper's, which answer from a hidden w_true (Sec. VI,
 //! "Metric"); [`persona`]s, which judge the picture; and external programs ([`exec`]), which
 //! speak the JSON Lines [`protocol`]. [`Teaching`] is a teacher at work in one run.
+//!
+//! ```
+//! use drivepref::teacher::{Taste, Teacher};
+//! assert_eq!(Teacher::parse("flip:0.1"), Ok(Teacher::Flip(0.1)));
+//! assert!(matches!(Teacher::parse("persona:smooth"), Ok(Teacher::Persona(_))));
+//! assert_eq!(Taste::ALL.len(), 8);
+//! ```
 
 pub mod exec;
 pub mod persona;

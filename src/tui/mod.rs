@@ -3,6 +3,13 @@
 //! `app` is the model and its update, `view` draws it (and cannot change it), `lane_plot` is the
 //! plot widget, `worker` runs the engine on its own thread so the screen stays live. Nothing
 //! below it knows a terminal exists (the binary only checks that there is one before starting).
+//!
+//! ```
+//! use drivepref::tui_settings::{PlotStyle, TuiSection};
+//! // What the TUI is given: the checked `[tui]` section.
+//! let tui = TuiSection::default().check().unwrap();
+//! assert_eq!((tui.queries, tui.plot), (20, PlotStyle::Ascii));
+//! ```
 
 pub mod app;
 pub mod explain;

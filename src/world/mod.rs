@@ -11,6 +11,16 @@
 //! and faces are shared. Feature vectors have a fixed capacity of [`FEATURE_DIM`] = 6 entries; a
 //! world with fewer features (the paper's 5) leaves the rest at exactly 0, so every dot product,
 //! norm and random draw is that of its own dimension ([`World::feature_count`]).
+//!
+//! ```
+//! use drivepref::world::{HORIZON, World};
+//! let world = World::road();
+//! assert_eq!(world.feature_count(), 6);
+//! // Rolled out from rest and braking hard, a car of the road world never reverses.
+//! let x0 = [0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0];
+//! let states = world.rollout(&x0, &[[0.0, -1.0]; HORIZON]);
+//! assert!(states.iter().all(|s| s[3] >= 0.0 && s[1] >= 0.0));
+//! ```
 
 pub mod bounds;
 pub mod car;
