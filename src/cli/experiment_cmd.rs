@@ -165,7 +165,7 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
             .filter(|&q| q >= 1)
             .ok_or_else(|| format!("`{c}` is not a query number ≥ 1"))
     })?;
-    let methods = parse_list("--methods", &args.methods, |m| Method::named(m))?;
+    let methods = parse_list("--methods", &args.methods, Method::named)?;
     let settings = settings(args)?;
     let first = &settings[0].1;
     let teachers = match &args.teacher {
