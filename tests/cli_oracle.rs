@@ -282,7 +282,7 @@ fn acquisition_flag() {
     ]);
     assert_input_error(&o, &["--acquisition", "logistic"]);
     let o = run(&["oracle", "--acquisition", "regret"]);
-    assert_input_error(&o, &["--acquisition", "information or volume"]);
+    assert_input_error(&o, &["--acquisition", "volume (eq. 9) or information"]);
 }
 
 #[test]
