@@ -19,7 +19,7 @@ pub struct EngineArgs {
     #[arg(long, value_name = "N")]
     pub queries: Option<usize>,
     /// Learner settings by name, over the config file: `default` (drivepref's measured best)
-    /// or `paper` (the paper's exact method: eq. 14, volume removal, strict answers) (default:
+    /// or `paper` (the paper's world and exact method: eq. 14, volume removal, strict answers) (default:
     /// none, the config file's settings, which ship as `default`'s).
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
