@@ -14,7 +14,8 @@ mod common;
 use common::*;
 use drivepref::config::Config;
 use drivepref::session::export::Export;
-use drivepref::session::{reader::parse_journal, replay};
+use drivepref::session::reader::parse_journal;
+use drivepref::session::rebuild::{header_config, rebuild};
 use drivepref::world::scenario_file::parse_scenario;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::{Duration, Instant};
@@ -195,9 +196,9 @@ fn no_input_makes_a_parser_panic() {
     });
     let journals = fuzz("journal", &[journal], each, |b| {
         if let Ok(j) = parse_journal("j.jsonl", b)
-            && replay::header_config("j.jsonl", &j.header).is_ok()
+            && header_config("j.jsonl", &j.header).is_ok()
         {
-            let _ = replay::rebuild("j.jsonl", &j);
+            let _ = rebuild("j.jsonl", &j);
         }
     });
     let export_count = fuzz("export", &exports, each, |b| {

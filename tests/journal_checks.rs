@@ -394,7 +394,7 @@ fn a_huge_recorded_likert_weight_is_refused_and_never_planned() {
         let (tx, rx) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
             let cfg =
-                drivepref::session::replay::header_config("j", &journal.header).expect("config");
+                drivepref::session::rebuild::header_config("j", &journal.header).expect("config");
             let view = drivepref::tui::replay::ReplayView::from_journal(
                 &cfg.engine.world,
                 &cfg.engine.bounds,

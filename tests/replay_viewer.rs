@@ -4,7 +4,8 @@
 
 mod common;
 use common::*;
-use drivepref::session::{read_journal, replay};
+use drivepref::session::read_journal;
+use drivepref::session::rebuild::{header_config, rebuild};
 use drivepref::tui::replay::ReplayView;
 
 fn screen(view: &ReplayView, w: u16, h: u16) -> String {
@@ -28,7 +29,7 @@ fn the_viewer_shows_queries_and_ratings_as_they_were_shown() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let journal = read_journal(&j).expect("journal");
-    let cfg = replay::header_config(js, &journal.header).expect("config");
+    let cfg = header_config(js, &journal.header).expect("config");
     let mut view = ReplayView::from_journal(
         &cfg.engine.world,
         &cfg.engine.bounds,
@@ -36,7 +37,7 @@ fn the_viewer_shows_queries_and_ratings_as_they_were_shown() {
         &journal,
         "s.jsonl".into(),
     );
-    let rebuilt = replay::rebuild(js, &journal).expect("rebuilt");
+    let rebuilt = rebuild(js, &journal).expect("rebuilt");
     assert_eq!(view.steps.len(), 3);
     assert_eq!(view.ratings.len(), rebuilt.likert.len());
     assert!(!view.ratings.is_empty());

@@ -463,7 +463,9 @@ fn motion_contact_and_leaving_are_drawn() {
 /// journal reads back with one rating per item, which `replay --verify`'s checks accept.
 #[test]
 fn an_undone_rating_is_journalled_and_read_back() {
-    use drivepref::session::{Header, JournalWriter, read_journal, replay};
+    use drivepref::session::{
+        Header, JournalWriter, read_journal, rebuild::rebuild, verify::verify,
+    };
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("undo-rating-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
@@ -499,7 +501,7 @@ fn an_undone_rating_is_journalled_and_read_back() {
     assert_eq!(h.app.screen, Screen::Likert(1));
     h.key(KeyCode::Char('2'));
     let journal = read_journal(&path).expect("reads back");
-    let rebuilt = replay::rebuild("s.jsonl", &journal).expect("rebuilds");
+    let rebuilt = rebuild("s.jsonl", &journal).expect("rebuilds");
     let ratings: Vec<u8> = rebuilt.likert.iter().map(|r| r.rating).collect();
     assert_eq!(ratings, [5, 2]);
     let text = std::fs::read_to_string(&path).expect("journal");
@@ -508,7 +510,7 @@ fn an_undone_rating_is_journalled_and_read_back() {
         1,
         "{text}"
     );
-    let (mismatches, _) = replay::verify("s.jsonl", &journal).expect("verifies");
+    let (mismatches, _) = verify("s.jsonl", &journal).expect("verifies");
     assert!(mismatches.is_empty(), "{mismatches:?}");
 }
 

@@ -27,7 +27,7 @@ pub fn run(args: &ExportArgs) -> Result<i32, CliError> {
     let journal = read_journal_reporting(&args.path)?;
     // The whole of `replay --verify`: a journal it rejects is not exported (exit 2, its first
     // mismatch named), so nothing export counts is something verify rejects.
-    let (mismatches, _, checked) = drivepref::session::replay::verify_reading(&shown, &journal)?;
+    let (mismatches, _, checked) = drivepref::session::verify::verify_reading(&shown, &journal)?;
     let s = match (mismatches.first(), checked) {
         (None, Some(s)) => s,
         (first, _) => {

@@ -3,17 +3,20 @@
 use super::CliError;
 use super::common::{EngineArgs, OracleOverrides, create_journal, open_for_resume, resolve};
 use clap::Args;
+use drivepref::config::ValidConfig;
 use drivepref::elicit::Elicitation;
 use drivepref::input_error::InputError;
 use drivepref::oracle::RunError;
-use drivepref::oracle::{self, RelativeSchedule, StepReport};
+use drivepref::oracle::{self, LikertReport, RelativeSchedule, StepReport, Summary};
+use drivepref::query::Query;
 use drivepref::relative::RelativeReference;
-use drivepref::session::{Header, NullLog, SessionLog};
+use drivepref::session::{Header, LikertRecord, NullLog, SessionLog};
 use drivepref::teacher::{Teaching, TeachingPlan};
+use drivepref::world::scenario::NamedScenario;
 use drivepref::world::scenario_file::builtin_scenarios;
 use serde_json::json;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct OracleArgs {
@@ -142,36 +145,111 @@ fn print_step(out: &mut impl Write, json: bool, step: &StepReport) -> std::io::R
     out.flush()
 }
 
+/// An oracle run at its start: a resumed journal's state, or a new run's.
+struct RunStart {
+    cfg: ValidConfig,
+    engine: Elicitation,
+    log: Box<dyn SessionLog>,
+    /// A query the resumed journal shows as asked but not answered.
+    pending: Option<Query>,
+    /// The resumed journal's Likert phase has begun.
+    likert_begun: bool,
+    /// The scenarios the resumed journal's Likert phase recorded (None: none, or unrecorded).
+    likert_scenarios: Option<Vec<NamedScenario>>,
+    /// The Likert ratings the resumed journal holds.
+    rated: Vec<LikertRecord>,
+}
+
 pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
-    let (cfg, mut engine, mut log, pending, rated): (_, _, Box<dyn SessionLog>, _, _) =
-        if let Some(path) = &args.resume {
-            let r = open_for_resume(path, "oracle")?;
-            let likert = (r.likert_begun, r.likert_scenarios, r.likert);
-            (r.config, r.engine, Box::new(r.writer), r.pending, likert)
-        } else {
-            let overrides = OracleOverrides {
-                method: args.method.clone(),
-                teacher: args.teacher.clone(),
-                w_true: args.w_true.clone(),
-                likert: args.likert,
-                teacher_timeout: args.teacher_timeout,
-            };
-            let cfg = resolve(&args.engine, &overrides, false)?;
-            let engine = Elicitation::new(cfg.engine.clone());
-            let log: Box<dyn SessionLog> = match &args.session {
-                Some(path) => {
-                    let header = Header::new("oracle", &cfg, cfg.oracle.queries, &[]);
-                    Box::new(create_journal(
-                        path,
-                        &header,
-                        "use --resume to continue it, or choose another path",
-                    )?)
-                }
-                None => Box::new(NullLog),
-            };
-            (cfg, engine, log, None, (false, None, Vec::new()))
-        };
-    let (likert_begun, likert_scenarios, rated) = rated;
+    let mut run = match &args.resume {
+        Some(path) => resume(path)?,
+        None => start_new(args)?,
+    };
+    let mut teaching = start_teaching(&run.cfg, &run.engine)?;
+    let scenarios = builtin_scenarios();
+    let relative = {
+        let e = run.engine.config();
+        RelativeReference::new(
+            &e.world,
+            &e.bounds,
+            &scenarios,
+            &run.cfg.oracle.w_true,
+            &e.synthesis.planner,
+        )
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let summary = ask_queries(&mut out, args.json, &mut run, &mut teaching, &relative)?;
+    let likert = if run.cfg.oracle.likert {
+        Some(rate_likert(
+            &mut out,
+            args.json,
+            &mut run,
+            &mut teaching,
+            &scenarios,
+            &relative,
+        )?)
+    } else {
+        None
+    };
+    teaching
+        .finish()
+        .map_err(|e| CliError::Teacher(e.to_string()))?;
+    oracle::record_end(run.log.as_mut(), &run.engine).map_err(|e| run_error(e.into()))?;
+    print_final(&mut out, args.json, &summary, likert.as_ref()).map_err(super::output_error)?;
+    Ok(0)
+}
+
+/// The interrupted session of the journal at `path`, reopened for appending.
+fn resume(path: &Path) -> Result<RunStart, CliError> {
+    let r = open_for_resume(path, "oracle")?;
+    Ok(RunStart {
+        cfg: r.config,
+        engine: r.engine,
+        log: Box::new(r.writer),
+        pending: r.pending,
+        likert_begun: r.likert_begun,
+        likert_scenarios: r.likert_scenarios,
+        rated: r.likert,
+    })
+}
+
+/// A new run of the flags' settings, its journal created when `--session` names one.
+fn start_new(args: &OracleArgs) -> Result<RunStart, CliError> {
+    let overrides = OracleOverrides {
+        method: args.method.clone(),
+        teacher: args.teacher.clone(),
+        w_true: args.w_true.clone(),
+        likert: args.likert,
+        teacher_timeout: args.teacher_timeout,
+    };
+    let cfg = resolve(&args.engine, &overrides, false)?;
+    let engine = Elicitation::new(cfg.engine.clone());
+    let log: Box<dyn SessionLog> = match &args.session {
+        Some(path) => {
+            let header = Header::new("oracle", &cfg, cfg.oracle.queries, &[]);
+            Box::new(create_journal(
+                path,
+                &header,
+                "use --resume to continue it, or choose another path",
+            )?)
+        }
+        None => Box::new(NullLog),
+    };
+    Ok(RunStart {
+        cfg,
+        engine,
+        log,
+        pending: None,
+        likert_begun: false,
+        likert_scenarios: None,
+        rated: Vec::new(),
+    })
+}
+
+/// The configured teacher, started: one that judges trajectories needs trajectory queries, and
+/// an external one is stopped by SIGINT and SIGTERM.
+fn start_teaching(cfg: &ValidConfig, engine: &Elicitation) -> Result<Teaching, CliError> {
     let teacher = &cfg.oracle.teacher;
     if teacher.needs_trajectories()
         && engine.config().space != drivepref::query::QuerySpace::Trajectories
@@ -189,7 +267,7 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             std::process::exit(130);
         });
     }
-    let mut teaching = Teaching::start(
+    Teaching::start(
         teacher,
         &engine.config().world,
         TeachingPlan {
@@ -198,111 +276,119 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
             timeout: cfg.oracle.teacher_timeout,
         },
     )
-    .map_err(|e| CliError::Teacher(e.to_string()))?;
-    let scenarios = builtin_scenarios();
-    let relative = {
-        let e = engine.config();
-        RelativeReference::new(
-            &e.world,
-            &e.bounds,
-            &scenarios,
-            &cfg.oracle.w_true,
-            &e.synthesis.planner,
-        )
-    };
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    .map_err(|e| CliError::Teacher(e.to_string()))
+}
+
+/// The queries, each answered by the teacher and printed as it is answered.
+fn ask_queries(
+    out: &mut impl Write,
+    json: bool,
+    run: &mut RunStart,
+    teaching: &mut Teaching,
+    relative: &RelativeReference,
+) -> Result<Summary, CliError> {
     let mut write_error: Option<std::io::Error> = None;
-    let json = args.json;
     let summary = oracle::run(
-        &mut engine,
-        &mut teaching,
-        &cfg.oracle.w_true,
-        cfg.oracle.queries,
-        log.as_mut(),
-        pending.as_ref(),
+        &mut run.engine,
+        teaching,
+        &run.cfg.oracle.w_true,
+        run.cfg.oracle.queries,
+        run.log.as_mut(),
+        run.pending.as_ref(),
         Some(RelativeSchedule {
-            reference: &relative,
+            reference: relative,
             every: oracle::RELATIVE_EVERY,
             also_at: &[],
         }),
         |step, _| {
             if write_error.is_none() {
-                write_error = print_step(&mut out, json, step).err();
+                write_error = print_step(&mut *out, json, step).err();
             }
             std::ops::ControlFlow::Continue(())
         },
     )
     .map_err(run_error)?;
-    if let Some(e) = write_error {
-        return Err(super::output_error(e));
+    match write_error {
+        Some(e) => Err(super::output_error(e)),
+        None => Ok(summary),
     }
-    let likert = if cfg.oracle.likert {
-        let report = oracle::run_likert(
-            &engine,
-            &mut teaching,
-            likert_scenarios.as_deref().unwrap_or(&scenarios),
-            &relative,
-            log.as_mut(),
-            (likert_begun, &rated),
-            |r, number, of| {
-                if write_error.is_none() {
-                    write_error = print_rating(&mut out, json, r, number, of).err();
-                }
-            },
-        )
-        .map_err(run_error)?;
-        if let Some(e) = write_error.take() {
-            return Err(super::output_error(e));
-        }
-        Some(report)
-    } else {
-        None
-    };
-    teaching
-        .finish()
-        .map_err(|e| CliError::Teacher(e.to_string()))?;
-    oracle::record_end(log.as_mut(), &engine).map_err(|e| run_error(e.into()))?;
-    let r = if json {
+}
+
+/// The Likert phase (continued where a resumed journal left it), each rating printed as it is
+/// given; its items are planned in the phase's recorded scenarios, else in `scenarios`.
+fn rate_likert(
+    out: &mut impl Write,
+    json: bool,
+    run: &mut RunStart,
+    teaching: &mut Teaching,
+    scenarios: &[NamedScenario],
+    relative: &RelativeReference,
+) -> Result<LikertReport, CliError> {
+    let mut write_error: Option<std::io::Error> = None;
+    let report = oracle::run_likert(
+        &run.engine,
+        teaching,
+        run.likert_scenarios.as_deref().unwrap_or(scenarios),
+        relative,
+        run.log.as_mut(),
+        (run.likert_begun, &run.rated),
+        |r, number, of| {
+            if write_error.is_none() {
+                write_error = print_rating(&mut *out, json, r, number, of).err();
+            }
+        },
+    )
+    .map_err(run_error)?;
+    match write_error {
+        Some(e) => Err(super::output_error(e)),
+        None => Ok(report),
+    }
+}
+
+/// The run's last lines: the summary (and the Likert report), as one JSON object or as text.
+fn print_final(
+    out: &mut impl Write,
+    json: bool,
+    summary: &Summary,
+    likert: Option<&LikertReport>,
+) -> std::io::Result<()> {
+    if json {
         let mut line = json!({"summary": summary});
-        if let Some(l) = &likert {
+        if let Some(l) = likert {
             line["likert"] = json!(l);
         }
-        writeln!(out, "{line}")
-    } else {
-        let relative = if summary.relative_reward.is_some() || summary.relative_undefined > 0 {
-            let shown = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.3}"));
-            format!(
-                " {} rel_prior={} rel_prior_min={}",
-                relative_text(
-                    summary.relative_reward,
-                    summary.relative_reward_min,
-                    summary.relative_undefined
-                ),
-                shown(summary.relative_reward_prior),
-                shown(summary.relative_reward_prior_min)
-            )
-        } else {
-            String::new()
-        };
-        // A run that made no query (a resume inside the Likert phase) has no timings to show.
-        let timings = match (summary.median_ms, summary.p95_ms) {
-            (Some(median), Some(p95)) => format!(" median_ms={median:.1} p95_ms={p95:.1}"),
-            _ => String::new(),
-        };
-        let both_bad = summary
-            .both_bad
-            .map_or(String::new(), |b| format!(" both_bad={b:.3}"));
-        writeln!(
-            out,
-            "final: method={} queries={} m={:.4}{relative}{both_bad}{timings}",
-            summary.method, summary.queries, summary.m
+        return writeln!(out, "{line}");
+    }
+    let relative = if summary.relative_reward.is_some() || summary.relative_undefined > 0 {
+        let shown = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.3}"));
+        format!(
+            " {} rel_prior={} rel_prior_min={}",
+            relative_text(
+                summary.relative_reward,
+                summary.relative_reward_min,
+                summary.relative_undefined
+            ),
+            shown(summary.relative_reward_prior),
+            shown(summary.relative_reward_prior_min)
         )
-        .and_then(|_| match &likert {
-            Some(l) => writeln!(out, "{}", l.line()),
-            None => Ok(()),
-        })
+    } else {
+        String::new()
     };
-    r.map_err(super::output_error)?;
-    Ok(0)
+    // A run that made no query (a resume inside the Likert phase) has no timings to show.
+    let timings = match (summary.median_ms, summary.p95_ms) {
+        (Some(median), Some(p95)) => format!(" median_ms={median:.1} p95_ms={p95:.1}"),
+        _ => String::new(),
+    };
+    let both_bad = summary
+        .both_bad
+        .map_or(String::new(), |b| format!(" both_bad={b:.3}"));
+    writeln!(
+        out,
+        "final: method={} queries={} m={:.4}{relative}{both_bad}{timings}",
+        summary.method, summary.queries, summary.m
+    )?;
+    match likert {
+        Some(l) => writeln!(out, "{}", l.line()),
+        None => Ok(()),
+    }
 }

@@ -3,7 +3,7 @@
 use super::CliError;
 use super::common::read_journal_reporting;
 use clap::Args;
-use drivepref::session::replay;
+use drivepref::session::{rebuild, verify};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -23,7 +23,7 @@ pub fn run(args: &ReplayArgs) -> Result<i32, CliError> {
     let shown = args.path.display().to_string();
     let journal = read_journal_reporting(&args.path)?;
     if args.verify {
-        let (mismatches, n) = replay::verify(&shown, &journal)?;
+        let (mismatches, n) = verify::verify(&shown, &journal)?;
         for m in &mismatches {
             super::out!("mismatch: {m}")?;
         }
@@ -33,9 +33,9 @@ pub fn run(args: &ReplayArgs) -> Result<i32, CliError> {
         }
         return Ok(1);
     }
-    let rebuilt = replay::rebuild(&shown, &journal)?;
+    let rebuilt = rebuild::rebuild(&shown, &journal)?;
     if args.text || !super::run_cmd::stdout_is_terminal() {
-        let n = replay::header_config(&shown, &journal.header)?
+        let n = rebuild::header_config(&shown, &journal.header)?
             .engine
             .world
             .feature_count();
@@ -48,7 +48,7 @@ pub fn run(args: &ReplayArgs) -> Result<i32, CliError> {
 /// The session as lines of text; `n` is the number of features of its world.
 fn print_text(
     journal: &drivepref::session::Journal,
-    r: &replay::Rebuilt,
+    r: &rebuild::Rebuilt,
     n: usize,
 ) -> Result<(), CliError> {
     let h = &journal.header;

@@ -8,7 +8,7 @@ use clap::Args;
 use drivepref::config::PlotStyle;
 use drivepref::elicit::Elicitation;
 use drivepref::input_error::InputError;
-use drivepref::session::{Header, replay};
+use drivepref::session::{Header, rebuild};
 use drivepref::tui::{self, app::App, worker::EngineTask};
 use drivepref::world::scenario::NamedScenario;
 use drivepref::world::scenario_file::{builtin_scenarios, load_scenario_dir};
@@ -151,9 +151,9 @@ pub fn resume(args: &ResumeArgs) -> Result<i32, CliError> {
 pub fn replay_viewer(
     source: &str,
     journal: &drivepref::session::Journal,
-    _rebuilt: &replay::Rebuilt,
+    _rebuilt: &rebuild::Rebuilt,
 ) -> Result<i32, CliError> {
-    let cfg = replay::header_config(source, &journal.header)?;
+    let cfg = rebuild::header_config(source, &journal.header)?;
     let view = drivepref::tui::replay::ReplayView::from_journal(
         &cfg.engine.world,
         &cfg.engine.bounds,

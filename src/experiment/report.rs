@@ -149,7 +149,27 @@ pub fn summary(
 ) -> String {
     let mut s = String::new();
     let cps = checkpoints(requested_checkpoints, plan.queries);
-    // Each world's w_true, once (arms of a world share it).
+    write_preamble(&mut s, plan, outcome, meta);
+    write_m_table(&mut s, plan, outcome, curves, &cps);
+    write_relative_table(&mut s, plan, curves, &cps);
+
+    let comps = comparisons(plan);
+    if !comps.is_empty() {
+        write_t_tests(&mut s, plan, outcome, &comps);
+        write_active_vs_non_synthesis(&mut s, plan, outcome, curves, &comps, &cps);
+    }
+
+    if outcome.results.iter().any(|r| r.likert.is_some()) {
+        write_likert(&mut s, plan, outcome);
+    }
+
+    write_both_bad(&mut s, plan, outcome);
+    write_timings(&mut s, plan, outcome);
+    s
+}
+
+/// Each world's w_true, once (arms of a world share it), joined by `; `.
+fn world_truths(plan: &Plan) -> String {
     let mut truths: Vec<String> = Vec::new();
     for a in &plan.arms {
         let world = &a.engine.world;
@@ -168,7 +188,32 @@ pub fn summary(
             truths.push(line);
         }
     }
-    let w = truths.join("; ");
+    truths.join("; ")
+}
+
+/// Each setting's learner, once (arms of a setting share it), joined by `; `.
+fn setting_learners(plan: &Plan) -> String {
+    let mut settings: Vec<String> = Vec::new();
+    for a in &plan.arms {
+        let e = &a.engine;
+        let line = format!(
+            "`{}`: update `{}`, acquisition `{}`, M = {} samples",
+            a.setting,
+            e.model.rule.name(),
+            e.synthesis.acquisition.name(),
+            e.sampler.samples
+        );
+        if !settings.contains(&line) {
+            settings.push(line);
+        }
+    }
+    settings.join("; ")
+}
+
+/// The title, the command, and how the experiment was run: wall time, arms, runs, seeds,
+/// queries, each world's w_true, each setting's learner, and an early stop.
+fn write_preamble(s: &mut String, plan: &Plan, outcome: &Outcome, meta: &Meta) {
+    let w = world_truths(plan);
     let _ = writeln!(s, "# drivepref experiment\n");
     let _ = writeln!(s, "Command: `{}`\n", meta.command);
     let _ = writeln!(
@@ -192,27 +237,12 @@ pub fn summary(
         plan.runs,
         plan.queries
     );
-    // Each setting's learner, once (arms of a setting share it).
-    let mut settings: Vec<String> = Vec::new();
-    for a in &plan.arms {
-        let e = &a.engine;
-        let line = format!(
-            "`{}`: update `{}`, acquisition `{}`, M = {} samples",
-            a.setting,
-            e.model.rule.name(),
-            e.synthesis.acquisition.name(),
-            e.sampler.samples
-        );
-        if !settings.contains(&line) {
-            settings.push(line);
-        }
-    }
     let _ = writeln!(
         s,
         "- Settings: {}. m is eq. 18 after each answer. \"disagree\" is the share of answers \
          that differ from the ideal teacher's (sign of w_true·ψ); \"worst fall\" is the largest \
          drop of m below its value after that answer, over runs.",
-        settings.join("; ")
+        setting_learners(plan)
     );
     if outcome.cancelled {
         let _ = writeln!(
@@ -223,7 +253,11 @@ pub fn summary(
             plan.total_runs()
         );
     }
+}
 
+/// The table of m at the checkpoints: per arm, the share of answers that disagree with the ideal
+/// teacher, m's mean ± sd [95 % CI] at each checkpoint, and its worst fall.
+fn write_m_table(s: &mut String, plan: &Plan, outcome: &Outcome, curves: &[Curve], cps: &[usize]) {
     let _ = writeln!(
         s,
         "\n## m after {} answers (mean ± sd [95 % confidence interval of the mean, t-based] over \
@@ -232,12 +266,12 @@ pub fn summary(
     );
     let fall_from = FALL_FROM.min(plan.queries);
     let _ = write!(s, "| setting | teacher | method | runs | disagree |");
-    for c in &cps {
+    for c in cps {
         let _ = write!(s, " {c} |");
     }
     let _ = write!(s, " worst fall after {fall_from} |");
     let _ = write!(s, "\n| --- | --- | --- | --- | --- |");
-    for _ in &cps {
+    for _ in cps {
         let _ = write!(s, " --- |");
     }
     let _ = write!(s, " --- |");
@@ -255,7 +289,7 @@ pub fn summary(
             c.runs,
             100.0 * disagree as f64 / answers.max(1) as f64
         );
-        for &q in &cps {
+        for &q in cps {
             let (m, sd) = (c.mean[q - 1], c.sd[q - 1]);
             if m.is_nan() {
                 let _ = write!(s, " — |");
@@ -270,7 +304,11 @@ pub fn summary(
             .fold(f64::NAN, f64::max);
         let _ = writeln!(s, " {worst:.3} |");
     }
+}
 
+/// The table of the relative reward at the checkpoints: per arm, its mean ± sd over runs and
+/// its minimum over runs and scenarios.
+fn write_relative_table(s: &mut String, plan: &Plan, curves: &[Curve], cps: &[usize]) {
     let _ = writeln!(
         s,
         "\n## Relative reward after {} answers (mean ± sd over runs; min over runs and \
@@ -284,11 +322,11 @@ pub fn summary(
          by the robust planner (Wilde & Alonso-Mora, 2022): 1 drives as well as the truth.\n"
     );
     let _ = write!(s, "| setting | teacher | method |");
-    for c in &cps {
+    for c in cps {
         let _ = write!(s, " {c} |");
     }
     let _ = write!(s, "\n| --- | --- | --- |");
-    for _ in &cps {
+    for _ in cps {
         let _ = write!(s, " --- |");
     }
     let _ = writeln!(s);
@@ -301,7 +339,7 @@ pub fn summary(
             a.teacher,
             a.method_label()
         );
-        for &q in &cps {
+        for &q in cps {
             match c.relative.get(q - 1).copied().flatten() {
                 Some((m, sd, min)) => {
                     let _ = write!(s, " {m:.3} ± {sd:.3} (min {min:.3}) |");
@@ -313,17 +351,10 @@ pub fn summary(
         }
         let _ = writeln!(s);
     }
+}
 
-    let comps = comparisons(plan);
-    if !comps.is_empty() {
-        write_t_tests(&mut s, plan, outcome, &comps);
-        write_active_vs_non_synthesis(&mut s, plan, outcome, curves, &comps, &cps);
-    }
-
-    if outcome.results.iter().any(|r| r.likert.is_some()) {
-        write_likert(&mut s, plan, outcome);
-    }
-
+/// Per arm that asked, the share of its queries whose both options are bad drives.
+fn write_both_bad(s: &mut String, plan: &Plan, outcome: &Outcome) {
     let _ = writeln!(
         s,
         "\n## Questions between two bad drives\n\nThe share of queries whose both options \
@@ -344,6 +375,10 @@ pub fn summary(
             bad as f64 / asked as f64
         );
     }
+}
+
+/// Per arm that asked, the median and 95th percentile of its time per query.
+fn write_timings(s: &mut String, plan: &Plan, outcome: &Outcome) {
     let _ = writeln!(
         s,
         "\n## Time per query (sampling + generation, ms, over all runs)\n"
@@ -364,7 +399,6 @@ pub fn summary(
             quantile(&ms, 0.95)
         );
     }
-    s
 }
 
 /// The Likert phase pooled over runs per arm (Sec. VII): mean ± sd per condition, the one-way

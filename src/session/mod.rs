@@ -4,8 +4,17 @@
 pub mod event;
 pub mod export;
 pub mod reader;
-pub mod replay;
+pub mod rebuild;
+pub mod verify;
 pub mod writer;
+
+/// The former `session::replay` ([`rebuild`] and [`verify`] together), kept only until
+/// `cli/common.rs` names the two modules.
+#[doc(hidden)]
+pub mod replay {
+    pub use super::rebuild::*;
+    pub use super::verify::*;
+}
 
 pub use event::{Event, Header, LikertRecord, QueryRecord, RATING_SCALE};
 pub use reader::{Journal, read_journal};

@@ -112,7 +112,7 @@ impl ReplayView {
                     // for bounded weights: a weight such as 1e308 overflows every reward and the
                     // planner's line search need not end. `replay` refuses such a journal before
                     // it opens the viewer; the viewer itself never plans for one either.
-                    if crate::session::replay::check_likert_weights(&rec.weights).is_err() {
+                    if crate::session::rebuild::check_likert_weights(&rec.weights).is_err() {
                         continue;
                     }
                     let (controls, human) =
