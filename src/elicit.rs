@@ -40,7 +40,7 @@ pub struct EngineConfig {
     pub space: QuerySpace,
     pub seed: u64,
     /// When a Likert perturbation counts as looking different (the journal's format decides
-    /// for a recorded session: `session::replay::header_config`).
+    /// for a recorded session: `session::rebuild::header_config`).
     pub likert_visibility: Visibility,
 }
 

@@ -252,7 +252,7 @@ pub fn weights_from_export(
 pub struct Opened {
     pub config: ValidConfig,
     pub engine: drivepref::elicit::Elicitation,
-    pub rebuilt: drivepref::session::replay::Rebuilt,
+    pub rebuilt: drivepref::session::rebuild::Rebuilt,
     pub journal: drivepref::session::Journal,
 }
 
@@ -290,12 +290,12 @@ pub fn read_journal_reporting(
 pub fn prior_comparisons(
     path: &std::path::Path,
 ) -> Result<Vec<drivepref::reward::Comparison>, InputError> {
-    use drivepref::session::replay;
+    use drivepref::session::rebuild;
     let shown = path.display().to_string();
     let journal = read_journal_reporting(path)?;
-    replay::header_config(&shown, &journal.header)?;
-    let rebuilt = replay::rebuild(&shown, &journal)?;
-    Ok(replay::comparisons_of(&journal.header, &rebuilt))
+    rebuild::header_config(&shown, &journal.header)?;
+    let rebuilt = rebuild::rebuild(&shown, &journal)?;
+    Ok(rebuild::comparisons_of(&journal.header, &rebuilt))
 }
 
 /// Create a new session journal; an existing one is an input error whose message ends with
@@ -319,14 +319,14 @@ pub fn create_journal(
 
 /// Read a journal and rebuild its final posterior.
 pub fn open_readonly(path: &std::path::Path) -> Result<Opened, InputError> {
-    use drivepref::session::replay;
+    use drivepref::session::rebuild;
     let shown = path.display().to_string();
     let journal = read_journal_reporting(path)?;
-    let config = replay::header_config(&shown, &journal.header)?;
-    let rebuilt = replay::rebuild(&shown, &journal)?;
+    let config = rebuild::header_config(&shown, &journal.header)?;
+    let rebuilt = rebuild::rebuild(&shown, &journal)?;
     let engine = drivepref::elicit::Elicitation::with_reference_and_history(
         config.engine.clone(),
-        &replay::reference_of(&journal.header),
+        &rebuild::reference_of(&journal.header),
         &rebuilt.history,
     );
     Ok(Opened {

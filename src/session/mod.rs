@@ -11,7 +11,8 @@
 pub mod event;
 pub mod export;
 pub mod reader;
-pub mod replay;
+pub mod rebuild;
+pub mod verify;
 pub mod writer;
 
 pub use event::{Event, Header, LikertRecord, QueryRecord, RATING_SCALE};
