@@ -395,7 +395,7 @@ fn a_huge_recorded_likert_weight_is_refused_and_never_planned() {
         std::thread::spawn(move || {
             let cfg =
                 drivepref::session::rebuild::header_config("j", &journal.header).expect("config");
-            let view = drivepref::tui::replay::ReplayView::from_journal(
+            let view = drivepref::tui::viewer::ReplayView::from_journal(
                 &cfg.engine.world,
                 &cfg.engine.bounds,
                 &cfg.engine.synthesis.planner,

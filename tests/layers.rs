@@ -203,3 +203,61 @@ fn the_check_catches_an_upward_arrow_and_a_circle() {
     assert!(bad.iter().any(|b| b.starts_with("circle:")), "{bad:?}");
     assert!(!bad.iter().any(|b| b.contains("`reward`")), "{bad:?}");
 }
+
+/// Functions of `src/` longer than `limit` lines (from the `fn` line to its closing brace at
+/// the same indentation), as `file:line name (n lines)`.
+fn long_functions(file: &str, text: &str, limit: usize) -> Vec<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut long = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let body = line.trim_start();
+        let indent = &line[..line.len() - body.len()];
+        let signature = [
+            "pub fn ",
+            "fn ",
+            "pub(crate) fn ",
+            "pub const fn ",
+            "const fn ",
+        ]
+        .iter()
+        .find_map(|p| body.strip_prefix(p));
+        let Some(rest) = signature else { continue };
+        if body.ends_with(';') {
+            continue;
+        }
+        let close = format!("{indent}}}");
+        let Some(end) = lines[i..].iter().position(|l| *l == close) else {
+            continue;
+        };
+        if end + 1 > limit {
+            long.push(format!(
+                "{file}:{} {} ({} lines)",
+                i + 1,
+                ident(rest),
+                end + 1
+            ));
+        }
+    }
+    long
+}
+
+#[test]
+fn no_function_is_over_120_lines() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut paths = Vec::new();
+    rust_files(&src, &mut paths);
+    let long: Vec<String> = paths
+        .iter()
+        .flat_map(|p| {
+            let text = std::fs::read_to_string(p).expect("readable");
+            long_functions(&p.display().to_string(), &text, 120)
+        })
+        .collect();
+    assert!(long.is_empty(), "split these:\n{}", long.join("\n"));
+    let sample = format!("fn short() {{\n{}}}\n", "    x();\n".repeat(130));
+    assert_eq!(
+        long_functions("t.rs", &sample, 120).len(),
+        1,
+        "the check counts"
+    );
+}

@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use drivepref::session::read_journal;
 use drivepref::session::rebuild::{header_config, rebuild};
-use drivepref::tui::replay::ReplayView;
+use drivepref::tui::viewer::ReplayView;
 
 fn screen(view: &ReplayView, w: u16, h: u16) -> String {
     text_of(&rendered(w, h, |f| view.draw(f)))

@@ -154,13 +154,13 @@ pub fn replay_viewer(
     _rebuilt: &rebuild::Rebuilt,
 ) -> Result<i32, CliError> {
     let cfg = rebuild::header_config(source, &journal.header)?;
-    let view = drivepref::tui::replay::ReplayView::from_journal(
+    let view = drivepref::tui::viewer::ReplayView::from_journal(
         &cfg.engine.world,
         &cfg.engine.bounds,
         &cfg.engine.synthesis.planner,
         journal,
         source.to_string(),
     );
-    drivepref::tui::replay::run(view).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
+    drivepref::tui::viewer::run(view).map_err(|e| CliError::Io(format!("terminal: {e}")))?;
     Ok(0)
 }

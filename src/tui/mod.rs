@@ -15,9 +15,9 @@ pub mod app;
 pub mod explain;
 pub mod lane_plot;
 pub mod picture;
-pub mod replay;
 pub mod text;
 pub mod view;
+pub mod viewer;
 pub mod worker;
 
 use app::{App, Message};
