@@ -236,8 +236,9 @@ fn ctrl_c_keeps_the_finished_runs() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("spawn");
-    // Let a few runs finish (each takes a fraction of a second), then interrupt.
-    std::thread::sleep(std::time::Duration::from_millis(2500));
+    // Let a few runs finish (each takes a fraction of a second on an idle machine, the 40 about
+    // 12 s; 2.5 s was too short on a machine busy with other tests), then interrupt.
+    std::thread::sleep(std::time::Duration::from_millis(5000));
     let status = std::process::Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
