@@ -55,7 +55,7 @@ enum Command {
     /// Drive a learned (or given) reward in a scenario: drawn, or as JSON.
     Drive(drive_cmd::DriveArgs),
     /// The built-in simulated people: one line per persona, its name and its rule.
-    Personas,
+    Personas(PersonasArgs),
 }
 
 /// Run the program; returns the exit code.
@@ -76,7 +76,7 @@ pub fn main() -> i32 {
         Some(Command::Export(args)) => export_cmd::run(&args),
         Some(Command::PlanCheck(args)) => plan_check_cmd::run(&args),
         Some(Command::Drive(args)) => drive_cmd::run(&args),
-        Some(Command::Personas) => personas(),
+        Some(Command::Personas(args)) => personas(&args),
         None => run_cmd::run(&run_cmd::RunArgs::default()),
     };
     match result {
@@ -131,10 +131,52 @@ macro_rules! out {
 }
 pub(crate) use out;
 
-/// `drivepref personas`: `persona:NAME  RULE`, one line each.
-fn personas() -> Result<i32, CliError> {
-    for taste in drivepref::teacher::Taste::ALL {
+/// `drivepref personas` flags.
+#[derive(clap::Args, Debug)]
+pub struct PersonasArgs {
+    /// Also each persona's ceiling in every built-in scenario: the best rating any drive can
+    /// get from it (a direct search over your car's controls, its judgement without noise),
+    /// and its mean.
+    #[arg(long)]
+    ceiling: bool,
+}
+
+/// `drivepref personas`: `persona:NAME  RULE`, one line each; with `--ceiling`, a
+/// `ceiling:` line per persona and scenario and one with each persona's mean.
+fn personas(args: &PersonasArgs) -> Result<i32, CliError> {
+    use drivepref::teacher::{Persona, Taste, ceiling, persona::DEFAULT_NOISE};
+    for taste in Taste::ALL {
         out!("persona:{:<12} {}", taste.name(), taste.rule())?;
+    }
+    if !args.ceiling {
+        return Ok(0);
+    }
+    let world = drivepref::elicit::EngineConfig::default().world;
+    let bounds = world.bounds();
+    let scenarios = drivepref::world::scenario_file::builtin_scenarios();
+    for taste in Taste::ALL {
+        let persona = Persona {
+            taste,
+            noise: DEFAULT_NOISE,
+        };
+        let found = ceiling::ceilings(&world, &bounds, &scenarios, &persona);
+        for (s, c) in scenarios.iter().zip(&found) {
+            out!(
+                "ceiling: persona={} scenario={} rating={} score={:.3} legal={}",
+                taste.name(),
+                s.name,
+                c.rating(),
+                c.score,
+                if c.legal { "yes" } else { "no" }
+            )?;
+        }
+        let mean = found.iter().map(|c| f64::from(c.rating())).sum::<f64>() / found.len() as f64;
+        let legal = found.iter().filter(|c| c.legal).count();
+        out!(
+            "ceiling: persona={} mean_rating={mean:.2} legal={legal}/{}",
+            taste.name(),
+            found.len()
+        )?;
     }
     Ok(0)
 }

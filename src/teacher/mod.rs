@@ -9,6 +9,7 @@
 //! assert_eq!(Taste::ALL.len(), 8);
 //! ```
 
+pub mod ceiling;
 pub mod exec;
 pub mod persona;
 pub mod protocol;
