@@ -5,7 +5,7 @@ Run it through drivepref:
 
     drivepref oracle --teacher "exec:python3 examples/teacher.py" --queries 20 --likert
 
-It speaks protocol 1 (README, "Teachers: simulated people, and your own program"): one JSON object per line on stdin; one reply
+It speaks protocol 1 (docs/reference.md, "Exec protocol"): one JSON object per line on stdin; one reply
 line on stdout for each `query` ({"answer": "A" | "B" | "equal" | "skip"}) and each `likert`
 item ({"rating": 1..7}); nothing for `hello` and `end`. Anything printed to stderr reaches the
 user's terminal.
