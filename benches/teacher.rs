@@ -2,7 +2,7 @@
 //! back (serializing both cars' states at every step, the pipe both ways, parsing the reply),
 //! against the in-process ideal teacher's answer to the same query. The teacher is a minimal
 //! Python echo (its own thinking time is not drivepref's), or `sh` without Python. Run with
-//! `cargo bench --bench teacher`; README quotes the medians.
+//! `cargo bench --bench teacher`; docs/results.md, "Speed", quotes the medians.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use drivepref::config::default_w_true;

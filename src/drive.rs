@@ -1,7 +1,7 @@
 //! What the car drives for a reward, outside the learning loop (`drivepref drive`): the learned
 //! (or a given) w planned in named scenarios by [`crate::likert::optimal_trajectory`] (the
 //! Likert phase's planner, [`crate::plan::plan_drive`]), with Φ and w·Φ of each drive, and the
-//! `drivepref-drive/1` document that carries them elsewhere (README, "drivepref drive").
+//! `drivepref-drive/1` document that carries them elsewhere (docs/reference.md, "`drive --json`").
 //!
 //! ```
 //! use drivepref::drive::drive;
@@ -87,7 +87,7 @@ impl Serialize for Named {
     }
 }
 
-/// The world a document's drives obey: enough to recompute every state (README's formula).
+/// The world a document's drives obey: enough to recompute every state (docs/reference.md, "What both worlds share").
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct WorldInfo {
     pub model: &'static str,

@@ -1,5 +1,5 @@
 //! `drivepref drive` through the real binary: a session from `oracle` and a weights file from
-//! `export`, in text and JSON; the JSON states recomputed from README's dynamics
+//! `export`, in text and JSON; the JSON states recomputed from the dynamics of docs/reference.md
 //! ("drivepref drive"), not from the code.
 
 mod common;
@@ -60,7 +60,7 @@ fn pairs(v: &Value) -> Vec<[f64; 2]> {
         .collect()
 }
 
-/// README, "drivepref drive": one explicit Euler step from the old state,
+/// docs/reference.md, "What both worlds share": one explicit Euler step from the old state,
 /// x' = x + dt·v·cos θ, y' = y + dt·v·sin θ, θ' = θ + dt·v·steer, v̂ = v + dt·(accel − friction·v),
 /// then v' = (v̂ + √(v̂² + ε²))/2 in the road world (ε = world.stop_smoothing), v' = v̂ in the
 /// paper world.
@@ -84,7 +84,7 @@ fn readme_step(world: &Value, s: [f64; 4], u: [f64; 2]) -> [f64; 4] {
     ]
 }
 
-/// Every scenario's states follow README's dynamics from their first, both cars; the reward is
+/// Every scenario's states follow docs/reference.md's dynamics from their first, both cars; the reward is
 /// w·Φ over the listed features; the features and weights are the world's.
 fn check_document(doc: &Value, scenarios: &[&str]) {
     assert_eq!(doc["schema"], "drivepref-drive/1");
@@ -134,7 +134,7 @@ fn check_document(doc: &Value, scenarios: &[&str]) {
                 for (i, (a, b)) in states[k + 1].iter().zip(want).enumerate() {
                     assert!(
                         (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
-                        "{name} {car} step {}: component {i} is {a}, README's dynamics give {b}",
+                        "{name} {car} step {}: component {i} is {a}, docs/reference.md's dynamics give {b}",
                         k + 1
                     );
                     checked += 1;

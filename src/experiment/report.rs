@@ -471,7 +471,7 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
         "\nw* is the learned E[w]; w1 and w2 perturb it by 0.1 and 1 times its norm, the noise \
          doubled after every 10 draws until the trajectory differs visibly from w*'s; \
          {dropped} perturbation(s) never did in 30 draws and were not rated. Hard rules: \
-         a persona's own (README, \"Teachers\"); for any other teacher, no contact."
+         a persona's own (docs/guide.md, \"Personas\"); for any other teacher, no contact."
     );
 }
 

@@ -228,7 +228,7 @@ impl Default for SynthesisConfig {
             restarts: 0,
             // Measured (10 seeds, 200 queries, ideal teacher): capping the synthesis at 20
             // L-BFGS iterations gives m = 0.859, against 0.854 at 50 and 0.847 at 100; tighter
-            // optimisation of the volume objective does not buy alignment. README, "Figures".
+            // optimisation of the volume objective does not buy alignment. docs/results.md, "Fidelity to the paper".
             optimizer: optim::Settings {
                 max_iters: 20,
                 ..optim::Settings::default()

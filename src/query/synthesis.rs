@@ -175,7 +175,7 @@ impl QueryGenerator for ActiveSynthesis {
             }
         }
         // Kept exactly as the paper's method (and `--method synthesis`) has always been: the
-        // default `plausible` method is the one that asks only answerable questions.
+        // `plausible` method is the one that asks only between drives a reward would choose.
         let usable = |vars: &QueryVars<f64>| {
             crate::reward::norm(&vars.psi(ctx.world)) >= DEGENERATE_PSI
                 && is_plausible(ctx.world, vars)

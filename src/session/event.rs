@@ -76,9 +76,10 @@ pub enum Event {
     Likert(LikertRecord),
     /// The last Likert rating (of item `item`, 1-based) was taken back; that item is rated again.
     LikertUndo { item: usize },
-    /// The session moved to another phase (`elicitation`, `likert`, `summary`). The `likert`
-    /// phase records the scenarios its items are planned in, so a resume or a verify rebuilds
-    /// the same items whatever `--scenarios` says.
+    /// The session moved to another phase: `likert` or `summary` (a session starts in the
+    /// elicitation, which is never written). The `likert` phase records the scenarios its items
+    /// are planned in, so a resume or a verify rebuilds the same items whatever `--scenarios`
+    /// says.
     Phase {
         phase: String,
         #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -1,4 +1,4 @@
-//! Export of what a session learned, in a documented schema (README, "Export schema").
+//! Export of what a session learned, in a documented schema (docs/reference.md, "Export schema").
 
 use super::LikertRecord;
 use crate::reward::{Samples, Weights, norm};

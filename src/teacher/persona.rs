@@ -49,7 +49,7 @@ impl Taste {
         Taste::Leisurely,
         Taste::WideBerth,
     ];
-    /// The personas of the first releases (README's earlier tables).
+    /// The personas of the first releases (docs/results.md, "What simulated people rate").
     pub const ORIGINAL: [Taste; 3] = [Taste::Cautious, Taste::Sporty, Taste::LaneKeeper];
 
     pub fn name(self) -> &'static str {
@@ -69,7 +69,7 @@ impl Taste {
         Taste::ALL.into_iter().find(|t| t.name() == s)
     }
 
-    /// The persona's rule in one sentence (README quotes these).
+    /// The persona's rule in one sentence (docs/guide.md, "Personas", quotes these).
     pub fn rule(self) -> &'static str {
         match self {
             Taste::Cautious => {

@@ -39,7 +39,7 @@ enum Ink {
     Contact,
 }
 
-/// The glyphs of the plot (README and the help overlay list them).
+/// The glyphs of the plot (docs/guide.md, "The elicitation screen", and the help overlay list them).
 pub mod glyph {
     pub const HUMAN: char = 'o';
     pub const OTHER: char = 'r';

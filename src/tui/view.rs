@@ -487,7 +487,7 @@ pub const HELP: [(&str, &str); 13] = [
     ("y / n", "confirm / cancel"),
 ];
 
-/// What the lane plots draw, for the help overlay (README lists the same).
+/// What the lane plots draw, for the help overlay (docs/guide.md, "The elicitation screen", lists the same).
 pub const PLOT_LEGEND: [&str; 11] = [
     "# road edge   : lane line   . the other car's path",
     "o your car now, r the other; * your start, + its start",

@@ -1,7 +1,10 @@
 //! The road world's limits on a query: what a box cannot say. The other car stays on the road
 //! (its footprint inside the painted edges at every state), the two cars start at least a car
 //! length apart, and the human car's two trajectories stay inside the drawn pane. (Speed ≥ 0 is
-//! kept by the road world's dynamics itself.) The paper's world has none of these.
+//! kept by the road world's dynamics itself.) The paper's world has none of these. The limits
+//! bind the generators that check them (active synthesis, plausible, non-synthesis); the
+//! non-active baseline's A and B are planned, not checked, and can leave the pane
+//! (|x| up to 0.62 seen).
 //!
 //! Synthesis keeps them by a smooth penalty K·Σ relu(g + margin)² subtracted from the acquisition
 //! (exact gradients through the same dual numbers), and a query is used only if it meets them

@@ -1,4 +1,4 @@
-//! The `road` world's features: what a person sees, in natural units (README, "Worlds").
+//! The `road` world's features: what a person sees, in natural units (docs/reference.md, "The `road` world").
 //!
 //! Six features; the first five keep the paper's order and names, the sixth lets a reward prefer
 //! a moderate speed. Each is a mean over the trajectory, so a value reads the same whatever the
@@ -13,7 +13,8 @@
 //! 4. heading: −mean (1 − sin θ) / (1 − cos 30°): 0 along the road, −1 when 30° off on average.
 //! 5. collision: exp(−q*/2), q* a soft minimum over the steps of the closest approach within each
 //!    step, q = (along/A)² + (across/C)², measured in the other car's frame; q = 1 is contact of
-//!    two L × W footprints (L = 0.15, W = 0.075), passing through gives q* = 0, i.e. 1. A and C
+//!    two L × W footprints (L = 0.15, W = 0.075), passing through gives q* = 0, i.e. 1. The soft minimum
+//!    (`q* ≤ min q_t`) can fall below 0: the feature can exceed 1, up to 5^(1/8) ≈ 1.223. A and C
 //!    are the distances at which the footprints touch: L and W when the cars are aligned, more
 //!    when the human car is turned (see [`closest_approach`]).
 //! 6. speed deviation: mean ((v − 0.5)/0.5)²: 0 at a moderate 0.5, 1 stopped or at top speed.
