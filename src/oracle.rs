@@ -253,6 +253,13 @@ pub struct LikertReport {
     pub stats: LikertStats,
     /// w* items whose trajectory breaks one of the teacher's hard rules.
     pub rules_broken: usize,
+    /// w* items where the reward's own plan (`plan::plan_robust`, before `plan_drive` replaces
+    /// a touching best) breaks one of the teacher's hard rules.
+    pub own_broken: usize,
+    /// For a persona: the mean over the w* items of (its ceiling rating in that scenario − the
+    /// rating given) (`teacher::ceiling`); absent for any other teacher.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub regret: Option<f64>,
     /// Perturbations not shown: no visible difference from w*'s trajectory.
     pub dropped: usize,
     /// Every item with its rating, in the order rated.
@@ -267,21 +274,29 @@ pub struct RatedItem {
     pub rating: u8,
     /// The teacher's hard rules its trajectory breaks.
     pub broken: Vec<Rule>,
+    /// For a w* item: the hard rules the reward's own plan breaks (`plan::plan_robust`).
+    pub own_broken: Vec<Rule>,
+    /// For a persona: its ceiling rating in the item's scenario (`teacher::ceiling`).
+    pub ceiling: Option<u8>,
 }
 
 impl LikertReport {
-    /// `likert: n=30 w*=… w1=… w2=… F=… df=2,27 p=… rules_broken=0`, and `dropped=K` when K
-    /// perturbations were not shown.
+    /// `likert: n=30 w*=… w1=… w2=… F=… df=2,27 p=… rules_broken=0 own_broken=0`, then
+    /// `regret=R` for a persona and `dropped=K` when K perturbations were not shown.
     pub fn line(&self) -> String {
         let dropped = if self.dropped > 0 {
             format!(" dropped={}", self.dropped)
         } else {
             String::new()
         };
+        let regret = self
+            .regret
+            .map_or(String::new(), |r| format!(" regret={r:.2}"));
         format!(
-            "likert: {} rules_broken={}{dropped}",
+            "likert: {} rules_broken={} own_broken={}{regret}{dropped}",
             self.stats.line(),
-            self.rules_broken
+            self.rules_broken,
+            self.own_broken
         )
     }
 }
@@ -313,14 +328,30 @@ pub fn run_likert(
     );
     plan.check_given(given).map_err(RunError::Inconsistent)?;
     let items = &plan.items;
+    let ceilings: Option<Vec<(String, u8)>> = teacher.persona().map(|p| {
+        let found =
+            crate::teacher::ceiling::cached_ceilings(&cfg.world, &cfg.bounds, scenarios, &p);
+        scenarios
+            .iter()
+            .zip(found)
+            .map(|(s, c)| (s.name.clone(), c.rating()))
+            .collect()
+    });
+    let judged = |teacher: &Teaching, item: &LikertItem, rating: u8| RatedItem {
+        item: item.clone(),
+        rating,
+        broken: teacher.broken_rules(&cfg.world, item),
+        own_broken: own_broken(engine, teacher, item),
+        ceiling: ceilings.as_ref().and_then(|c| {
+            c.iter()
+                .find(|(name, _)| *name == item.scenario.name)
+                .map(|(_, r)| *r)
+        }),
+    };
     let mut rated: Vec<RatedItem> = items
         .iter()
         .zip(given)
-        .map(|(item, g)| RatedItem {
-            item: item.clone(),
-            rating: g.rating,
-            broken: teacher.broken_rules(&cfg.world, item),
-        })
+        .map(|(item, g)| judged(teacher, item, g.rating))
         .collect();
     if !begun {
         log.record(&Event::Phase {
@@ -332,24 +363,57 @@ pub fn run_likert(
         let mut rng = rating_stream(cfg.seed, i);
         let rating = teacher.rate(&cfg.world, i + 1, items.len(), item, reference, &mut rng)?;
         log.record(&Event::Likert(item.record(i, rating, 0.0)))?;
-        rated.push(RatedItem {
-            item: item.clone(),
-            rating,
-            broken: teacher.broken_rules(&cfg.world, item),
-        });
+        rated.push(judged(teacher, item, rating));
         on_rating(rated.last().expect("just pushed"), i + 1, items.len());
     }
     let rules_broken = rated
         .iter()
         .filter(|r| r.item.condition == Condition::Learned && !r.broken.is_empty())
         .count();
+    let learned_items: Vec<&RatedItem> = rated
+        .iter()
+        .filter(|r| r.item.condition == Condition::Learned)
+        .collect();
+    let own_broken = learned_items
+        .iter()
+        .filter(|r| !r.own_broken.is_empty())
+        .count();
+    let regrets: Option<Vec<f64>> = learned_items
+        .iter()
+        .map(|r| r.ceiling.map(|c| f64::from(c) - f64::from(r.rating)))
+        .collect();
+    let regret = regrets
+        .filter(|v| !v.is_empty())
+        .map(|v| v.iter().sum::<f64>() / v.len() as f64);
     let pairs: Vec<(Condition, u8)> = rated.iter().map(|r| (r.item.condition, r.rating)).collect();
     Ok(LikertReport {
         stats: LikertStats::of(&pairs),
         rules_broken,
+        own_broken,
+        regret,
         dropped: plan.dropped.len(),
         rated,
     })
+}
+
+/// For a w* item, the hard rules the reward's own plan breaks: the robust planner's best for
+/// the item's weights, before `plan::plan_drive` replaces a touching one (other items: none).
+fn own_broken(engine: &Elicitation, teacher: &Teaching, item: &LikertItem) -> Vec<Rule> {
+    if item.condition != Condition::Learned {
+        return Vec::new();
+    }
+    let cfg = engine.config();
+    let scenario = &item.scenario.scenario;
+    let controls = crate::plan::plan_robust(
+        &cfg.world,
+        &cfg.bounds,
+        scenario,
+        &item.weights,
+        None,
+        &cfg.synthesis.planner,
+    );
+    let human = scenario.human_trajectory(&cfg.world, &controls);
+    teacher.broken_rules_of(&cfg.world, &human, &item.other)
 }
 
 fn is_zero(n: &usize) -> bool {

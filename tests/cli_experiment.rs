@@ -13,12 +13,12 @@ fn read_csv(path: &Path) -> BTreeMap<(String, usize), Vec<f64>> {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("method,run,seed,query,m,setting,teacher,space,rel,rel_min")
+        Some("method,run,seed,query,m,setting,teacher,space,rel,rel_min,rel_prior,rel_prior_min")
     );
     let mut out: BTreeMap<(String, usize), Vec<f64>> = BTreeMap::new();
     for line in lines {
         let f: Vec<&str> = line.split(',').collect();
-        assert_eq!(f.len(), 10, "{line}");
+        assert_eq!(f.len(), 12, "{line}");
         let run: usize = f[1].parse().expect("run");
         let seed: u64 = f[2].parse().expect("seed");
         assert_eq!(
@@ -35,6 +35,14 @@ fn read_csv(path: &Path) -> BTreeMap<(String, usize), Vec<f64>> {
         if measured {
             let (rel, min): (f64, f64) = (f[8].parse().expect("rel"), f[9].parse().expect("min"));
             assert!(min <= rel + 1e-12 && rel <= 1.0 + 1e-6, "{line}");
+            // Against the prior: defined in the built-in scenarios, at most 1 (the truth).
+            let (prior, prior_min): (f64, f64) = (
+                f[10].parse().expect("rel_prior"),
+                f[11].parse().expect("min"),
+            );
+            assert!(prior_min <= prior + 1e-12 && prior <= 1.0 + 1e-6, "{line}");
+        } else {
+            assert!(f[10].is_empty() && f[11].is_empty(), "{line}");
         }
         let v = out.entry((f[0].to_string(), run)).or_default();
         assert_eq!(query, v.len() + 1, "queries in order: {line}");

@@ -56,8 +56,9 @@ pub struct OracleOverrides {
     pub teacher_args: TeacherArgs,
 }
 
-/// Load the config (file or defaults), write the flags into it, and check the result once:
-/// an error in a key a flag set names the flag, any other the file's line.
+/// Load the config (file or defaults) and check it, write the flags into it, and check the
+/// result: an error in a key a flag set names the flag, any other the file's line. The flags
+/// have no checks of their own: each rule is the owning section's.
 pub fn resolve(
     args: &EngineArgs,
     oracle: &OracleOverrides,
@@ -70,6 +71,9 @@ pub fn resolve(
         }
         None => (Config::default(), String::new(), "defaults".to_string()),
     };
+    // The file must be valid on its own, even where a flag overrides it: its errors name its
+    // lines, and a broken file does not wait for the day the flag is dropped.
+    cfg.validate(&source, &text)?;
     let mut flags: Vec<(&'static str, &'static str)> = Vec::new();
     if let Some(name) = &args.preset {
         cfg.apply_preset(name)

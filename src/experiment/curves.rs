@@ -15,6 +15,8 @@ pub struct Curve {
     /// Relative reward after answer q where every run measured it: (mean over runs of the
     /// scenarios' mean, sd of it, smallest scenario value in any run).
     pub relative: Vec<Option<(f64, f64, f64)>>,
+    /// The same of the relative reward against the prior.
+    pub relative_prior: Vec<Option<(f64, f64, f64)>>,
 }
 
 /// The results of one arm.
@@ -41,25 +43,35 @@ pub fn curves(plan: &Plan, outcome: &Outcome) -> Vec<Curve> {
                     mean_sd(&at)
                 })
                 .unzip();
-            let relative = (0..plan.queries)
-                .map(|q| {
-                    let at: Option<Vec<(f64, f64)>> = of_arm
-                        .iter()
-                        .map(|r| r.relative.get(q).copied().flatten())
-                        .collect();
-                    let at = at.filter(|a| !a.is_empty())?;
-                    let means: Vec<f64> = at.iter().map(|p| p.0).collect();
-                    let (m, sd) = mean_sd(&means);
-                    Some((m, sd, at.iter().map(|p| p.1).fold(f64::INFINITY, f64::min)))
-                })
-                .collect();
             Curve {
                 arm,
                 runs,
                 mean,
                 sd,
-                relative,
+                relative: pooled(plan.queries, &of_arm, |r| &r.relative),
+                relative_prior: pooled(plan.queries, &of_arm, |r| &r.relative_prior),
             }
+        })
+        .collect()
+}
+
+/// A relative reward pooled over runs after each answer: (mean, sd) of the runs' means and the
+/// minimum of their minima, where every run measured it.
+fn pooled(
+    queries: usize,
+    runs: &[&RunResult],
+    of: impl Fn(&RunResult) -> &Vec<Option<(f64, f64)>>,
+) -> Vec<Option<(f64, f64, f64)>> {
+    (0..queries)
+        .map(|q| {
+            let at: Option<Vec<(f64, f64)>> = runs
+                .iter()
+                .map(|r| of(r).get(q).copied().flatten())
+                .collect();
+            let at = at.filter(|a| !a.is_empty())?;
+            let means: Vec<f64> = at.iter().map(|p| p.0).collect();
+            let (m, sd) = mean_sd(&means);
+            Some((m, sd, at.iter().map(|p| p.1).fold(f64::INFINITY, f64::min)))
         })
         .collect()
 }

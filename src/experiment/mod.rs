@@ -119,6 +119,8 @@ pub struct RunResult {
     /// Relative reward (mean, min over the scenarios) after answers 1..=queries, where measured
     /// (the checkpoints and the last).
     pub relative: Vec<Option<(f64, f64)>>,
+    /// Relative reward against the prior (mean, min over the scenarios), where measured.
+    pub relative_prior: Vec<Option<(f64, f64)>>,
     /// Milliseconds per query (sampling plus generation).
     pub ms: Vec<f64>,
     /// Answers that differ from the ideal teacher's (sign of w_true·ψ); ties and skips count.
@@ -135,12 +137,30 @@ pub struct RunResult {
 /// The ratings of one run's Likert phase.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LikertRun {
-    /// (scenario, condition, rating, hard rules broken), in the order rated.
-    pub ratings: Vec<(String, Condition, u8, Vec<Rule>)>,
+    /// Every rating, in the order rated.
+    pub ratings: Vec<LikertRow>,
     /// w* items whose trajectory breaks one of the teacher's hard rules.
     pub rules_broken: usize,
+    /// w* items whose reward's own plan breaks one (`oracle::LikertReport::own_broken`).
+    pub own_broken: usize,
+    /// A persona's mean regret over the w* items (`oracle::LikertReport::regret`).
+    pub regret: Option<f64>,
     /// Perturbations not shown: no visible difference from w*'s trajectory.
     pub dropped: usize,
+}
+
+/// One rating of a run's Likert phase.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LikertRow {
+    pub scenario: String,
+    pub condition: Condition,
+    pub rating: u8,
+    /// The teacher's hard rules the item's trajectory breaks.
+    pub broken: Vec<Rule>,
+    /// For a w* item, those the reward's own plan breaks.
+    pub own_broken: Vec<Rule>,
+    /// For a persona, its ceiling rating in the scenario.
+    pub ceiling: Option<u8>,
 }
 
 /// The finished runs, in (arm, run) order, and whether the experiment was stopped early.
@@ -263,6 +283,7 @@ fn run_one(
     let mut m = Vec::with_capacity(plan.queries);
     let mut ms = Vec::with_capacity(plan.queries);
     let mut relative = Vec::with_capacity(plan.queries);
+    let mut relative_prior = Vec::with_capacity(plan.queries);
     let mut disagreements = 0usize;
     let mut both_bad = 0usize;
     let spec = oracle::Run {
@@ -290,6 +311,11 @@ fn run_one(
                 step.relative_reward
                     .as_ref()
                     .and_then(|r| Some((r.mean?, r.min?))),
+            );
+            relative_prior.push(
+                step.relative_reward
+                    .as_ref()
+                    .and_then(|r| Some((r.prior_mean?, r.prior_min?))),
             );
             let ideal = crate::teacher::ideal_answer(&a.w_true, &step.psi);
             disagreements += usize::from(step.answer != ideal);
@@ -319,12 +345,18 @@ fn run_one(
             ratings: report
                 .rated
                 .iter()
-                .map(|r| {
-                    let (sc, c) = (r.item.scenario.name.clone(), r.item.condition);
-                    (sc, c, r.rating, r.broken.clone())
+                .map(|r| LikertRow {
+                    scenario: r.item.scenario.name.clone(),
+                    condition: r.item.condition,
+                    rating: r.rating,
+                    broken: r.broken.clone(),
+                    own_broken: r.own_broken.clone(),
+                    ceiling: r.ceiling,
                 })
                 .collect(),
             rules_broken: report.rules_broken,
+            own_broken: report.own_broken,
+            regret: report.regret,
             dropped: report.dropped,
         })
     } else {
@@ -337,6 +369,7 @@ fn run_one(
         seed,
         m,
         relative,
+        relative_prior,
         ms,
         disagreements,
         both_bad,

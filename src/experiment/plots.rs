@@ -88,8 +88,13 @@ pub fn convergence_svg(plan: &Plan, curves: &[Curve]) -> Result<String, PlotErro
         let (left, right) = top.split_horizontally(860);
         draw_lines(&left, plan, curves).map_err(|x| e(x.to_string()))?;
         draw_bars(&right, plan, curves).map_err(|x| e(x.to_string()))?;
-        let (rel, _) = bottom.split_horizontally(860);
-        draw_relative(&rel, plan, curves).map_err(|x| e(x.to_string()))?;
+        let (rel, prior) = bottom.split_horizontally(860);
+        let worst =
+            "Relative reward of the posterior mean (mean ± 1 sd over runs; 1 = drives as w_true)";
+        draw_relative(&rel, plan, curves, worst, |c| &c.relative).map_err(|x| e(x.to_string()))?;
+        let against_prior = "Against the prior (0 = a guess, 1 = w_true)";
+        draw_relative(&prior, plan, curves, against_prior, |c| &c.relative_prior)
+            .map_err(|x| e(x.to_string()))?;
         root.present().map_err(|x| e(x.to_string()))?;
     }
     Ok(svg)
@@ -177,18 +182,20 @@ fn draw_lines(area: &DrawingArea<SVGBackend, Shift>, plan: &Plan, curves: &[Curv
     legend_box(&mut chart)
 }
 
-/// The second panel: relative reward of the posterior mean where it was measured.
+/// The lower panels: a relative reward of the posterior mean where it was measured.
 fn draw_relative(
     area: &DrawingArea<SVGBackend, Shift>,
     plan: &Plan,
     curves: &[Curve],
+    caption: &str,
+    of: impl Fn(&Curve) -> &Vec<Option<(f64, f64, f64)>>,
 ) -> DrawResult {
     let arms: Vec<&Curve> = curves
         .iter()
         .filter(|c| plan.arms[c.arm].space() == QuerySpace::Trajectories && c.runs > 0)
         .collect();
     let points = |c: &Curve| -> Vec<(f64, f64, f64)> {
-        c.relative
+        of(c)
             .iter()
             .enumerate()
             .filter_map(|(i, r)| r.map(|(m, sd, _)| ((i + 1) as f64, m, sd)))
@@ -201,10 +208,7 @@ fn draw_relative(
         .fold(0.0f64, f64::min)
         .max(-1.0);
     let mut chart = ChartBuilder::on(area)
-        .caption(
-            "Relative reward of the posterior mean (mean ± 1 sd over runs; 1 = drives as w_true)",
-            ("sans-serif", 20),
-        )
+        .caption(caption, ("sans-serif", 20))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(55)

@@ -20,24 +20,27 @@ pub struct Meta {
     pub cores: usize,
 }
 
-/// `m.csv`: `method,run,seed,query,m,setting,teacher,space,rel,rel_min`, one row per finished
-/// run and query (m after that answer; run is 1-based; relative reward, mean and minimum over the
-/// scenarios, where it was measured, else empty).
+/// `m.csv`: `method,run,seed,query,m,setting,teacher,space,rel,rel_min,rel_prior,rel_prior_min`,
+/// one row per finished run and query (m after that answer; run is 1-based; relative reward
+/// against the worst and against the prior, mean and minimum over the scenarios, where it was
+/// measured, else empty).
 pub fn write_csv(plan: &Plan, outcome: &Outcome, out: &mut impl Write) -> io::Result<()> {
     writeln!(
         out,
-        "method,run,seed,query,m,setting,teacher,space,rel,rel_min"
+        "method,run,seed,query,m,setting,teacher,space,rel,rel_min,rel_prior,rel_prior_min"
     )?;
     for r in &outcome.results {
         let arm = &plan.arms[r.arm];
         for (q, m) in r.m.iter().enumerate() {
-            let (rel, rel_min) = match r.relative.get(q).copied().flatten() {
+            let cells = |v: &Vec<Option<(f64, f64)>>| match v.get(q).copied().flatten() {
                 Some((mean, min)) => (format!("{mean:.6}"), format!("{min:.6}")),
                 None => (String::new(), String::new()),
             };
+            let (rel, rel_min) = cells(&r.relative);
+            let (prior, prior_min) = cells(&r.relative_prior);
             writeln!(
                 out,
-                "{},{},{},{},{:.6},{},{},{},{rel},{rel_min}",
+                "{},{},{},{},{:.6},{},{},{},{rel},{rel_min},{prior},{prior_min}",
                 arm.method().name(),
                 r.run + 1,
                 r.seed,
@@ -309,11 +312,11 @@ fn write_m_table(s: &mut String, plan: &Plan, outcome: &Outcome, curves: &[Curve
 /// The table of the relative reward at the checkpoints: per arm, its mean ± sd over runs and
 /// its minimum over runs and scenarios.
 fn write_relative_table(s: &mut String, plan: &Plan, curves: &[Curve], cps: &[usize]) {
+    let at = join_and(&cps.iter().map(|c| c.to_string()).collect::<Vec<_>>());
     let _ = writeln!(
         s,
-        "\n## Relative reward after {} answers (mean ± sd over runs; min over runs and \
-         scenarios)\n",
-        join_and(&cps.iter().map(|c| c.to_string()).collect::<Vec<_>>())
+        "\n## Relative reward after {at} answers (mean ± sd over runs; min over runs and \
+         scenarios)\n"
     );
     let _ = writeln!(
         s,
@@ -321,6 +324,26 @@ fn write_relative_table(s: &mut String, plan: &Plan, curves: &[Curve], cps: &[us
          the 10 scenarios, ŵ the posterior mean, ξ_worst planned for −w_true, every trajectory \
          by the robust planner (Wilde & Alonso-Mora, 2022): 1 drives as well as the truth.\n"
     );
+    write_relative_rows(s, plan, curves, cps, |c| &c.relative);
+    let _ = writeln!(
+        s,
+        "\n## Relative reward against the prior after {at} answers (mean ± sd over runs; min \
+         over runs and scenarios)\n\n\
+         r_prior = (R_true(ξ_ŵ) − R̄) / (R_true(ξ_true) − R̄), R̄ the mean of R_true over the \
+         drives planned for 32 fixed draws from the prior: 0 is no better than knowing \
+         nothing, 1 as good as the truth, below 0 worse than a guess.\n"
+    );
+    write_relative_rows(s, plan, curves, cps, |c| &c.relative_prior);
+}
+
+/// The rows of a relative-reward table: per arm, at each checkpoint.
+fn write_relative_rows(
+    s: &mut String,
+    plan: &Plan,
+    curves: &[Curve],
+    cps: &[usize],
+    of: impl Fn(&Curve) -> &Vec<Option<(f64, f64, f64)>>,
+) {
     let _ = write!(s, "| setting | teacher | method |");
     for c in cps {
         let _ = write!(s, " {c} |");
@@ -340,7 +363,7 @@ fn write_relative_table(s: &mut String, plan: &Plan, curves: &[Curve], cps: &[us
             a.method_label()
         );
         for &q in cps {
-            match c.relative.get(q - 1).copied().flatten() {
+            match of(c).get(q - 1).copied().flatten() {
                 Some((m, sd, min)) => {
                     let _ = write!(s, " {m:.3} ± {sd:.3} (min {min:.3}) |");
                 }
@@ -412,8 +435,8 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
     );
     let _ = writeln!(
         s,
-        "| arm | runs | w* | w1 | w2 | F | df | p | w* breaking a hard rule |\n\
-         | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+        "| arm | runs | w* | w1 | w2 | F | df | p | w* breaking a hard rule | its own plan breaking one | ceiling | regret |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
     for (i, _) in plan.arms.iter().enumerate() {
         let runs: Vec<_> = runs_of(outcome, i)
@@ -424,7 +447,7 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
         }
         let pairs: Vec<(Condition, u8)> = runs
             .iter()
-            .flat_map(|l| l.ratings.iter().map(|(_, c, r, _)| (*c, *r)))
+            .flat_map(|l| l.ratings.iter().map(|r| (r.condition, r.rating)))
             .collect();
         let stats = LikertStats::of(&pairs);
         let cell = |c: Condition| {
@@ -441,18 +464,20 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
             .map(|l| {
                 l.ratings
                     .iter()
-                    .filter(|(_, c, ..)| *c == Condition::Learned)
+                    .filter(|r| r.condition == Condition::Learned)
                     .count()
             })
             .sum();
         let broken: usize = runs.iter().map(|l| l.rules_broken).sum();
+        let own: usize = runs.iter().map(|l| l.own_broken).sum();
+        let (ceiling, regret) = ceiling_and_regret(&runs);
         let (f, df, p) = match (stats.f, stats.df, stats.p) {
             (Some(f), Some((a, b)), Some(p)) => (format!("{f:.1}"), format!("{a},{b}"), fmt_p(p)),
             _ => ("—".into(), "—".into(), "—".into()),
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {f} | {df} | {p} | {broken} of {learned} |",
+            "| {} | {} | {} | {} | {} | {f} | {df} | {p} | {broken} of {learned} | {own} of {learned} | {ceiling} | {regret} |",
             arm_name(plan, i),
             runs.len(),
             cell(Condition::Learned),
@@ -471,33 +496,64 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
         "\nw* is the learned E[w]; w1 and w2 perturb it by 0.1 and 1 times its norm, the noise \
          doubled after every 10 draws until the trajectory differs visibly from w*'s; \
          {dropped} perturbation(s) never did in 30 draws and were not rated. Hard rules: \
-         a persona's own (docs/guide.md, \"Personas\"); for any other teacher, no contact."
+         a persona's own (docs/guide.md, \"Personas\"); for any other teacher, no contact. \
+         \"Its own plan\": the reward's own best drive (the robust planner's), before a touching \
+         best is replaced by the best that keeps clear. Ceiling: a persona's best rating of any \
+         drive in each w* item's scenario (`drivepref personas --ceiling`), mean over the items; \
+         regret: ceiling − rating given, mean over the w* items."
     );
 }
 
-/// `likert.csv`: one row per rating (arm, run, seed, scenario, condition, rating, and the hard
-/// rules its trajectory breaks, `;`-separated).
+/// A persona arm's mean ceiling and regret over its w* items, formatted (— for other teachers).
+fn ceiling_and_regret(runs: &[&crate::experiment::LikertRun]) -> (String, String) {
+    let pairs: Vec<(f64, f64)> = runs
+        .iter()
+        .flat_map(|l| l.ratings.iter())
+        .filter(|r| r.condition == crate::likert::Condition::Learned)
+        .filter_map(|r| {
+            r.ceiling
+                .map(|c| (f64::from(c), f64::from(c) - f64::from(r.rating)))
+        })
+        .collect();
+    if pairs.is_empty() {
+        return ("—".into(), "—".into());
+    }
+    let n = pairs.len() as f64;
+    let ceiling = pairs.iter().map(|p| p.0).sum::<f64>() / n;
+    let regret = pairs.iter().map(|p| p.1).sum::<f64>() / n;
+    (format!("{ceiling:.2}"), format!("{regret:.2}"))
+}
+
+/// `likert.csv`: one row per rating (arm, run, seed, scenario, condition, rating, the hard
+/// rules its trajectory breaks and, for w*, those its own plan breaks, `;`-separated, and a
+/// persona's ceiling in the scenario).
 pub fn write_likert_csv(plan: &Plan, outcome: &Outcome, out: &mut impl Write) -> io::Result<()> {
     writeln!(
         out,
-        "setting,teacher,method,run,seed,scenario,condition,rating"
+        "setting,teacher,method,run,seed,scenario,condition,rating,broken,own_broken,ceiling"
     )?;
     for r in &outcome.results {
         let Some(l) = &r.likert else { continue };
         let a = &plan.arms[r.arm];
-        for (scenario, c, rating, broken) in &l.ratings {
-            let broken: Vec<&str> = broken.iter().map(|r| r.name()).collect();
+        for row in &l.ratings {
+            let names = |rules: &[crate::teacher::Rule]| {
+                let v: Vec<&str> = rules.iter().map(|r| r.name()).collect();
+                csv_field(&v.join(";"))
+            };
             writeln!(
                 out,
-                "{},{},{},{},{},{},{},{rating},{}",
+                "{},{},{},{},{},{},{},{},{},{},{}",
                 csv_field(&a.setting),
                 csv_field(&a.teacher.to_string()),
                 a.method_label(),
                 r.run + 1,
                 r.seed,
-                csv_field(scenario),
-                c.name(),
-                csv_field(&broken.join(";"))
+                csv_field(&row.scenario),
+                row.condition.name(),
+                row.rating,
+                names(&row.broken),
+                names(&row.own_broken),
+                row.ceiling.map_or(String::new(), |c| c.to_string())
             )?;
         }
     }

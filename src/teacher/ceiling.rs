@@ -112,6 +112,30 @@ pub fn ceilings(
         .collect()
 }
 
+/// [`ceilings`], each (persona, world, scenarios) searched once per process: an experiment's
+/// runs share their persona's ceilings.
+pub fn cached_ceilings(
+    world: &World,
+    bounds: &Bounds,
+    scenarios: &[NamedScenario],
+    persona: &Persona,
+) -> Vec<Ceiling> {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    static CACHE: OnceLock<Mutex<HashMap<String, Vec<Ceiling>>>> = OnceLock::new();
+    // The persona's taste (its noise plays no part), the world and every scenario's numbers.
+    let key = format!("{:?}|{world:?}|{bounds:?}|{scenarios:?}", persona.taste);
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(found) = cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
+        return found;
+    }
+    let found = ceilings(world, bounds, scenarios, persona);
+    if let Ok(mut c) = cache.lock() {
+        c.insert(key, found.clone());
+    }
+    found
+}
+
 /// Compass search from `u`: each control in turn moved by ± its step, the first move that helps
 /// kept; the steps halved when none does.
 fn compass(

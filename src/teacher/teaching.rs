@@ -133,12 +133,34 @@ impl Teaching {
 
     /// The hard rules `item` breaks: a persona's own; for any other teacher, contact.
     pub fn broken_rules(&self, world: &World, item: &LikertItem) -> Vec<Rule> {
-        let seen = seen(world, item);
+        self.rules_broken_by(&seen(world, item))
+    }
+
+    /// The hard rules the human car's `human` trajectory beside `other` breaks, as
+    /// [`Teaching::broken_rules`] judges them.
+    pub fn broken_rules_of(
+        &self,
+        world: &World,
+        human: &crate::world::Trajectory,
+        other: &crate::world::Trajectory,
+    ) -> Vec<Rule> {
+        self.rules_broken_by(&Seen::watch(&world.road, &human.states, &other.states))
+    }
+
+    /// The persona teaching, if it is one.
+    pub fn persona(&self) -> Option<super::Persona> {
         match self.teacher {
-            Teacher::Persona(p) => p.broken(&seen),
+            Teacher::Persona(p) => Some(p),
+            _ => None,
+        }
+    }
+
+    fn rules_broken_by(&self, seen: &Seen) -> Vec<Rule> {
+        match self.teacher {
+            Teacher::Persona(p) => p.broken(seen),
             _ => [Rule::NoContact]
                 .into_iter()
-                .filter(|r| r.broken_by(&seen))
+                .filter(|r| r.broken_by(seen))
                 .collect(),
         }
     }
