@@ -60,6 +60,9 @@ fn judge(
     (persona.broken(&seen).len(), persona.score(&seen))
 }
 
+/// A drive's controls and its judgement.
+type Judged = ([Control<f64>; HORIZON], (usize, f64));
+
 fn better(a: (usize, f64), b: (usize, f64)) -> bool {
     a.0 < b.0 || (a.0 == b.0 && a.1 > b.1)
 }
@@ -80,8 +83,7 @@ pub fn ceiling(
             std::array::from_fn(|c| rng.uniform_in(bounds.control_lo[c], bounds.control_hi[c]))
         }));
     }
-    let mut scored: Vec<([Control<f64>; HORIZON], (usize, f64))> =
-        starts.into_iter().map(|u| (u, judged(&u))).collect();
+    let mut scored: Vec<Judged> = starts.into_iter().map(|u| (u, judged(&u))).collect();
     scored.sort_by(|x, y| x.1.0.cmp(&y.1.0).then(y.1.1.total_cmp(&x.1.1)));
     let mut best = scored[0];
     for (start, value) in scored.into_iter().take(POLISHED) {
@@ -143,7 +145,7 @@ fn compass(
     mut u: [Control<f64>; HORIZON],
     mut value: (usize, f64),
     judged: &impl Fn(&[Control<f64>; HORIZON]) -> (usize, f64),
-) -> ([Control<f64>; HORIZON], (usize, f64)) {
+) -> Judged {
     let width: [f64; CONTROL_DIM] =
         std::array::from_fn(|c| bounds.control_hi[c] - bounds.control_lo[c]);
     let mut fraction = 0.25;
