@@ -255,6 +255,41 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
     }
 }
 
+/// The Likert phase of a finished run, the teacher rating.
+fn likert_run(
+    engine: &Elicitation,
+    teaching: &mut Teaching,
+    reference: &RelativeReference,
+) -> Result<LikertRun, oracle::RunError> {
+    let report = oracle::run_likert(
+        engine,
+        teaching,
+        reference.scenarios(),
+        reference,
+        &mut NullLog,
+        (false, &[]),
+        |_, _, _| {},
+    )?;
+    Ok(LikertRun {
+        ratings: report
+            .rated
+            .iter()
+            .map(|r| LikertRow {
+                scenario: r.item.scenario.name.clone(),
+                condition: r.item.condition,
+                rating: r.rating,
+                broken: r.broken.clone(),
+                own_broken: r.own_broken.clone(),
+                ceiling: r.ceiling,
+            })
+            .collect(),
+        rules_broken: report.rules_broken,
+        own_broken: report.own_broken,
+        regret: report.regret,
+        dropped: report.dropped,
+    })
+}
+
 /// One run of one arm; None if cancelled before it finished.
 fn run_one(
     plan: &Plan,
@@ -332,33 +367,7 @@ fn run_one(
         return Ok(None);
     }
     let likert = if plan.likert {
-        let report = oracle::run_likert(
-            &engine,
-            &mut teaching,
-            reference.scenarios(),
-            reference,
-            &mut NullLog,
-            (false, &[]),
-            |_, _, _| {},
-        )?;
-        Some(LikertRun {
-            ratings: report
-                .rated
-                .iter()
-                .map(|r| LikertRow {
-                    scenario: r.item.scenario.name.clone(),
-                    condition: r.item.condition,
-                    rating: r.rating,
-                    broken: r.broken.clone(),
-                    own_broken: r.own_broken.clone(),
-                    ceiling: r.ceiling,
-                })
-                .collect(),
-            rules_broken: report.rules_broken,
-            own_broken: report.own_broken,
-            regret: report.regret,
-            dropped: report.dropped,
-        })
+        Some(likert_run(&engine, &mut teaching, reference)?)
     } else {
         None
     };
