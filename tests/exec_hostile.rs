@@ -251,7 +251,14 @@ fn a_second_reply_to_the_last_query_fails_the_run_too() {
         "{}",
         end.stderr
     );
-    assert!(journalled(&journal).is_empty());
+    // Seen right behind the reply, nothing is journalled from it; seen only when `end` is about
+    // to be sent, the reply to the query (A) is already journalled, as it should be: the extra
+    // line (B) never is, so no answer shifts.
+    let answers = journalled(&journal);
+    assert!(
+        answers.is_empty() || answers == ["A"],
+        "{answers:?}: only the reply to query 1, never the extra line"
+    );
     assert_group_gone(&dir);
 }
 
