@@ -4,8 +4,8 @@
 //! of a scenario keeps cannot rate anything there above 1.
 //!
 //! The search: the robust planner's starts ([`crate::plan::robust_starts`]: zero controls, the
-//! manoeuvre grid, fixed random ones) and [`RANDOM_STARTS`] more drawn uniformly in the control
-//! box, each judged; the [`POLISHED`] best are polished by a compass search (each control moved
+//! manoeuvre grid, fixed random ones), [`RANDOM_STARTS`] more drawn uniformly in the control
+//! box and the drives planned for [`PLANNED_STARTS`] fixed prior rewards, each judged; the [`POLISHED`] best are polished by a compass search (each control moved
 //! by a step in turn, the step halved when no move helps, from a quarter of the box down to
 //! [`FINEST_STEP`] of it). Drives are compared as the persona compares them: fewer broken hard
 //! rules first, then the higher score.
@@ -18,6 +18,9 @@ use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Trajectory, World};
 
 /// Uniform random starts beyond the planner's.
 pub const RANDOM_STARTS: usize = 192;
+/// Drives planned (`plan::plan_quick`) for fixed reward directions drawn from the prior, also
+/// judged as starts: optima of smooth rewards, which random controls rarely come near.
+pub const PLANNED_STARTS: usize = 16;
 /// Starts polished by the compass search.
 pub const POLISHED: usize = 6;
 /// The compass search stops when its step is this fraction of the control box.
@@ -67,7 +70,9 @@ fn better(a: (usize, f64), b: (usize, f64)) -> bool {
     a.0 < b.0 || (a.0 == b.0 && a.1 > b.1)
 }
 
-/// The persona's best drive in `scenario` (deterministic: fixed seeds).
+/// The persona's best drive in `scenario` (deterministic: fixed seeds). A lower bound of the
+/// true best: a test checks that no drive the planner finds for the default reward is rated
+/// higher, nor scores more than 0.01 above it.
 pub fn ceiling(
     world: &World,
     bounds: &Bounds,
@@ -82,6 +87,17 @@ pub fn ceiling(
         starts.push(std::array::from_fn(|_| {
             std::array::from_fn(|c| rng.uniform_in(bounds.control_lo[c], bounds.control_hi[c]))
         }));
+    }
+    let settings = crate::query::SynthesisConfig::default().planner;
+    for _ in 0..PLANNED_STARTS {
+        let w = crate::reward::prior_direction(world.feature_count(), &mut rng);
+        starts.push(crate::plan::plan_quick(
+            world,
+            bounds,
+            &scenario.scenario,
+            &w,
+            &settings,
+        ));
     }
     let mut scored: Vec<Judged> = starts.into_iter().map(|u| (u, judged(&u))).collect();
     scored.sort_by(|x, y| x.1.0.cmp(&y.1.0).then(y.1.1.total_cmp(&x.1.1)));
@@ -209,6 +225,46 @@ mod tests {
                 (c.broken, c.score)
             );
             assert!(c.legal && (1..=7).contains(&c.rating()));
+        }
+    }
+
+    /// No drive the planner finds for a sensible reward beats a persona's ceiling, in any
+    /// built-in scenario: the search is not beaten by the planner's own optimum.
+    #[test]
+    fn no_planned_drive_beats_the_ceiling() {
+        let world = World::road();
+        let bounds = world.bounds();
+        let scenarios = builtin_scenarios();
+        let settings = crate::query::SynthesisConfig::default().planner;
+        let w = crate::reward::normalized(&crate::world::settings::ROAD_W_TRUE).expect("unit");
+        let drives: Vec<_> = scenarios
+            .iter()
+            .map(|s| crate::plan::plan_drive(&world, &bounds, &s.scenario, &w, &settings))
+            .collect();
+        for taste in [Taste::Cautious, Taste::LaneKeeper, Taste::Smooth] {
+            let persona = Persona {
+                taste,
+                noise: DEFAULT_NOISE,
+            };
+            let found = ceilings(&world, &bounds, &scenarios, &persona);
+            for ((s, c), u) in scenarios.iter().zip(&found).zip(&drives) {
+                let other = s.scenario.other_trajectory(&world);
+                let planned = judge(&world, s, &other, &persona, u);
+                let planned_rating = Ceiling {
+                    controls: *u,
+                    score: planned.1,
+                    broken: planned.0,
+                    legal: planned.0 == 0,
+                }
+                .rating();
+                assert!(
+                    planned.0 >= c.broken
+                        && planned_rating <= c.rating()
+                        && (planned.0 > c.broken || planned.1 <= c.score + 0.01),
+                    "{taste:?} in {}: the planner's {planned:?} beats the ceiling {c:?}",
+                    s.name
+                );
+            }
         }
     }
 }
