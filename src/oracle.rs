@@ -399,21 +399,18 @@ pub fn run_likert(
 /// For a w* item, the hard rules the reward's own plan breaks: the robust planner's best for
 /// the item's weights, before `plan::plan_drive` replaces a touching one (other items: none).
 fn own_broken(engine: &Elicitation, teacher: &Teaching, item: &LikertItem) -> Vec<Rule> {
-    if item.condition != Condition::Learned {
+    let Some(own) = item
+        .own_controls
+        .filter(|_| item.condition == Condition::Learned)
+    else {
         return Vec::new();
+    };
+    if own == item.controls {
+        return teacher.broken_rules(&engine.config().world, item);
     }
-    let cfg = engine.config();
-    let scenario = &item.scenario.scenario;
-    let controls = crate::plan::plan_robust(
-        &cfg.world,
-        &cfg.bounds,
-        scenario,
-        &item.weights,
-        None,
-        &cfg.synthesis.planner,
-    );
-    let human = scenario.human_trajectory(&cfg.world, &controls);
-    teacher.broken_rules_of(&cfg.world, &human, &item.other)
+    let world = &engine.config().world;
+    let human = item.scenario.scenario.human_trajectory(world, &own);
+    teacher.broken_rules_of(world, &human, &item.other)
 }
 
 fn is_zero(n: &usize) -> bool {

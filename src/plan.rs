@@ -309,10 +309,22 @@ pub fn plan_drive(
     w: &Weights,
     settings: &optim::Settings,
 ) -> [Control<f64>; HORIZON] {
+    plan_drive_and_own(world, bounds, scenario, w, settings).0
+}
+
+/// [`plan_drive`]'s drive, and the reward's own best from the same search (what
+/// [`plan_robust`] returns), before a touching one is replaced.
+pub fn plan_drive_and_own(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    settings: &optim::Settings,
+) -> ([Control<f64>; HORIZON], [Control<f64>; HORIZON]) {
     let search = robust_search(world, bounds, scenario, w, None, settings);
     let best = search.best;
     if !world.has_limits() || !touches(world, scenario, &best.0) {
-        return best.0;
+        return (best.0, best.0);
     }
     // The screened results, and the starts themselves (a start that brakes may keep clear where
     // every screened run was drawn into contact), contact-free, best first.
@@ -332,7 +344,7 @@ pub fn plan_drive(
     polish_best(world, bounds, scenario, w, &clear, None, settings, |u| {
         !touches(world, scenario, u)
     })
-    .map_or(best.0, |s| s.0)
+    .map_or((best.0, best.0), |s| (s.0, best.0))
 }
 
 #[cfg(test)]

@@ -143,8 +143,6 @@ pub struct LikertRun {
     pub rules_broken: usize,
     /// w* items whose reward's own plan breaks one (`oracle::LikertReport::own_broken`).
     pub own_broken: usize,
-    /// A persona's mean regret over the w* items (`oracle::LikertReport::regret`).
-    pub regret: Option<f64>,
     /// Perturbations not shown: no visible difference from w*'s trajectory.
     pub dropped: usize,
 }
@@ -285,7 +283,6 @@ fn likert_run(
             .collect(),
         rules_broken: report.rules_broken,
         own_broken: report.own_broken,
-        regret: report.regret,
         dropped: report.dropped,
     })
 }

@@ -58,6 +58,10 @@ pub struct LikertItem {
     pub weights: Weights,
     /// The human car's controls (optimal for `weights`) and the trajectory they give.
     pub controls: [Control<f64>; HORIZON],
+    /// For w*'s item, the reward's own best controls (`plan::plan_drive_and_own`), which
+    /// `controls` replaced if they touched the other car; None for the perturbations and for
+    /// items rebuilt without planning.
+    pub own_controls: Option<[Control<f64>; HORIZON]>,
     pub human: Trajectory,
     pub other: Trajectory,
 }
@@ -138,12 +142,15 @@ pub fn build_items(
     let mut dropped = Vec::new();
     for sc in scenarios {
         let other = sc.scenario.other_trajectory(world);
-        let (controls, base) = optimal_trajectory(world, bounds, sc, learned, settings);
+        let (controls, own) =
+            crate::plan::plan_drive_and_own(world, bounds, &sc.scenario, learned, settings);
+        let base = sc.scenario.human_trajectory(world, &controls);
         items.push(LikertItem {
             scenario: sc.clone(),
             condition: Condition::Learned,
             weights: *learned,
             controls,
+            own_controls: Some(own),
             human: base.clone(),
             other: other.clone(),
         });
@@ -174,6 +181,7 @@ pub fn build_items(
                         condition: cond,
                         weights: w,
                         controls,
+                        own_controls: None,
                         human: t,
                         other: other.clone(),
                     })

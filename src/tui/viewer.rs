@@ -123,6 +123,7 @@ impl ReplayView {
                             condition,
                             weights: rec.weights,
                             controls,
+                            own_controls: None,
                             human,
                             other: sc.scenario.other_trajectory(world),
                         },
