@@ -28,7 +28,7 @@ pub use crate::query::settings::SynthesisSection;
 pub use crate::reward::settings::PosteriorSection;
 pub use crate::teacher::settings::{OracleConfig, OracleSection};
 pub use crate::tui_settings::{PlotStyle, TuiConfig, TuiSection};
-pub use crate::world::settings::{PAPER_W_TRUE, ROAD_W_TRUE, WorldSection, default_w_true};
+pub use crate::world::settings::{PAPER_W_TRUE, ROAD_W_TRUE, ROAD6_W_TRUE, WorldSection, default_w_true};
 
 /// The whole configuration as written in a file (unchecked).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -52,7 +52,7 @@ pub struct ValidConfig {
 }
 
 /// The named presets of `--preset`.
-pub const PRESETS: [&str; 2] = ["default", "paper"];
+pub const PRESETS: [&str; 3] = ["default", "paper", "road-6"];
 
 /// Where a setting's value came from, for its error: a key a flag set (`oracle.method` by
 /// `--method`) is reported as the flag's; any other as the file's, at its line.
@@ -104,6 +104,15 @@ impl Config {
                 PosteriorSection::default(),
                 SynthesisSection::default().acquisition,
                 true,
+                Method::Plausible,
+            ),
+            // The defaults of journal formats 2–4: the six-feature road world, its unit-ball
+            // prior and active synthesis (to compare against, and what old journals ran).
+            "road-6" => (
+                WorldModel::RoadSix,
+                PosteriorSection::default(),
+                SynthesisSection::default().acquisition,
+                true,
                 Method::Active,
             ),
             _ => {
@@ -133,6 +142,10 @@ impl Config {
             self.world.model = WorldModel::Paper.name().into();
             self.synthesis.robust_starts = false;
         }
+        // Formats 2–4 drove the road world with six features: it is `road-6` now.
+        if format < 5 && self.world.model == WorldModel::Road.name() {
+            self.world.model = WorldModel::RoadSix.name().into();
+        }
     }
 
     /// The compiled-in defaults of the program that wrote journal format `format`: what a key
@@ -147,6 +160,8 @@ impl Config {
             cfg.posterior.lapse = 0.1;
             cfg.synthesis.robust_starts = false;
             cfg.oracle.w_true = crate::reward::wire::shown(&PAPER_W_TRUE).to_vec();
+        } else if format < 5 {
+            cfg.oracle.w_true = crate::reward::wire::shown(&ROAD6_W_TRUE).to_vec();
         }
         cfg
     }
@@ -282,9 +297,9 @@ mod tests {
     #[test]
     fn weights_parse_and_normalise() {
         let w = parse_weights("0, 0, 0, 2, 0").expect("ok");
-        assert_eq!(w, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        assert_eq!(w, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         let w = parse_weights("0, 0, 0, 0, 0, -3").expect("ok");
-        assert_eq!(w, [0.0, 0.0, 0.0, 0.0, 0.0, -1.0]);
+        assert_eq!(w, [0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0]);
         assert!(parse_weights("1,2,3").is_err());
         assert!(parse_weights("1,2,3,4,5,6,7").is_err());
         assert!(parse_weights("1,2,3,x,5").is_err());

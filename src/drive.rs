@@ -178,7 +178,7 @@ mod tests {
         let bounds = world.bounds();
         let settings = crate::query::SynthesisConfig::default().planner;
         let sc = &builtin_scenarios()[0];
-        let w = [-0.4, 0.2, 0.3, 0.1, -0.8, -0.1];
+        let w = [-0.4, 0.2, 0.3, 0.1, -0.8, -0.1, 0.0, 0.0, 0.0, 0.0];
         let d = drive(&world, &bounds, sc, &w, &settings);
         let (u, t) = optimal_trajectory(&world, &bounds, sc, &w, &settings);
         assert_eq!((d.controls, &d.human), (u, &t));

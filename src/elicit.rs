@@ -191,7 +191,8 @@ impl Elicitation {
         );
         Elicitation {
             sampler: AdaptiveMetropolis::new(config.sampler),
-            posterior: Posterior::prior(config.model, config.world.feature_count()),
+            posterior: Posterior::prior(config.model, config.world.feature_count())
+                .with_signs(config.world.model.weight_signs()),
             config,
             generator,
             samples: Samples {

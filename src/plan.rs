@@ -369,7 +369,7 @@ mod tests {
     #[test]
     fn gradient_matches_finite_differences() {
         let world = World::default();
-        let w = [-0.1, 0.16, -0.11, 0.87, -0.44, 0.0];
+        let w = [-0.1, 0.16, -0.11, 0.87, -0.44, 0.0, 0.0, 0.0, 0.0, 0.0];
         let u: Vec<f64> = (0..N).map(|i| 0.3 * ((i as f64) * 1.7).sin()).collect();
         let (r, g) = reward_and_gradient(&world, &scenario(), &w, &u);
         let flat = |u: &[f64]| -> [Control<f64>; HORIZON] {
@@ -397,7 +397,7 @@ mod tests {
     fn planned_controls_beat_the_start_and_stay_in_bounds() {
         let world = World::default();
         let bounds = Bounds::default();
-        let w = [-0.1, 0.16, -0.11, 0.87, -0.44, 0.0];
+        let w = [-0.1, 0.16, -0.11, 0.87, -0.44, 0.0, 0.0, 0.0, 0.0, 0.0];
         let start = [[1.5, -0.5]; HORIZON];
         let u = plan(
             &world,
@@ -416,7 +416,7 @@ mod tests {
             &world,
             &bounds,
             &scenario(),
-            &[0.0, 0.0, -1.0, 0.0, 0.0, 0.0],
+            &[0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             &start,
             &optim::Settings::default(),
         );
@@ -431,10 +431,10 @@ mod tests {
         let scenarios = crate::world::scenario_file::builtin_scenarios();
         // Rewards from one that loves contact to sporty ones that weigh speed over collision.
         let rewards: [Weights; 4] = [
-            [0.0, 0.0, 0.3, 0.0, 1.0, 0.0],
-            [-0.1, 0.1, 0.7, 0.1, -0.3, -0.1],
-            [0.0, 0.0, 0.8, 0.0, -0.2, 0.0],
-            [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4],
+            [0.0, 0.0, 0.3, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [-0.1, 0.1, 0.7, 0.1, -0.3, -0.1, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.8, 0.0, -0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4, 0.0, 0.0, 0.0, 0.0],
         ];
         let mut avoided = 0;
         for w in &rewards {

@@ -72,7 +72,7 @@ fn prior_means(
     use rayon::prelude::*;
     let mut rng = crate::rng::Stream::new(0, crate::rng::Purpose::Planner, 7);
     let draws: Vec<Weights> = (0..PRIOR_DRAWS)
-        .map(|_| crate::reward::prior_direction(world.feature_count(), &mut rng))
+        .map(|_| crate::reward::prior_direction_signed(world.feature_count(), &world.model.weight_signs(), &mut rng))
         .collect();
     scenarios
         .par_iter()

@@ -73,7 +73,7 @@ fn no_two_items_of_a_scenario_are_drawn_alike() {
                         let cfg = engine.config().clone();
                         let mut teaching =
                             Teaching::start(&teacher, &cfg.world, plan).expect("persona");
-                        let w_true = [0.0; 6];
+                        let w_true = [0.0; drivepref::reward::W_DIM];
                         drivepref::oracle::run(
                             &mut engine,
                             &mut teaching,

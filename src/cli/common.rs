@@ -18,8 +18,9 @@ pub struct EngineArgs {
     /// Number of queries.
     #[arg(long, value_name = "N")]
     pub queries: Option<usize>,
-    /// Learner settings by name, over the config file: `default` (drivepref's measured best)
-    /// or `paper` (the paper's world and exact method: eq. 14, volume removal, strict answers) (default:
+    /// Learner settings by name, over the config file: `default` (drivepref's measured best),
+    /// `paper` (the paper's world and exact method: eq. 14, volume removal, strict answers) or
+    /// `road-6` (the six-feature road world and active synthesis of journal formats 2–4) (default:
     /// none, the config file's settings, which ship as `default`'s).
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,

@@ -204,14 +204,14 @@ mod tests {
     #[test]
     fn volume_by_hand_and_gradients() {
         let s = samples(&[
-            [0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [-0.2, 0.1, 0.0, 0.0, 0.0, 0.0],
+            [0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [-0.2, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         ]);
-        let psi = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let psi = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         // y = 0.5, −0.2. A removes (1 − e^{−0.2}) from sample 2; B removes (1 − e^{−0.5}).
         let (v, _) = volume_removal(&s, &UpdateRule::Hinge.into(), &psi);
         assert!((v - (1.0 - (-0.2f64).exp()) / 2.0).abs() < 1e-15);
-        let psi = [0.3, -0.4, 0.2, 0.1, 0.0, 0.0];
+        let psi = [0.3, -0.4, 0.2, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         for m in models() {
             check_gradient(Acquisition::Volume, &s, &m, &psi);
             if m.rule == UpdateRule::Logistic {
@@ -230,13 +230,13 @@ mod tests {
             lapse: 0.0,
         };
         let s = samples(&[
-            [0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [-0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [-0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         ]);
-        let (v, _) = information_gain(&s, &m, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let (v, _) = information_gain(&s, &m, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         assert!((v - 1.0).abs() < 1e-9, "{v}");
         // A query orthogonal to both teaches nothing.
-        let (v, _) = information_gain(&s, &m, &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+        let (v, _) = information_gain(&s, &m, &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         assert!(v.abs() < 1e-12, "{v}");
         // β = 1, one sample at y = 0.5 and one at −0.5: p = σ(±0.5), p̄ = 1/2, so
         // I = 1 − H₂(σ(0.5)) bits.
@@ -244,7 +244,7 @@ mod tests {
             beta: Param::Fixed(1.0),
             ..m
         };
-        let (v, _) = information_gain(&s, &m1, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let (v, _) = information_gain(&s, &m1, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         let p = 1.0 / (1.0 + (-0.5f64).exp());
         let h = -(p * p.log2() + (1.0 - p) * (1.0 - p).log2());
         assert!((v - (1.0 - h)).abs() < 1e-12, "{v} vs {}", 1.0 - h);
@@ -252,10 +252,10 @@ mod tests {
 
     #[test]
     fn identical_trajectories_remove_nothing() {
-        let s = samples(&[[0.5, 0.2, 0.0, 0.0, 0.0, 0.0]]);
+        let s = samples(&[[0.5, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]]);
         let hinge: AnswerModel = UpdateRule::Hinge.into();
-        assert_eq!(volume_removal(&s, &hinge, &[0.0; 6]).0, 0.0);
+        assert_eq!(volume_removal(&s, &hinge, &[0.0; crate::reward::W_DIM]).0, 0.0);
         let m: AnswerModel = UpdateRule::Logistic.into();
-        assert!(information_gain(&s, &m, &[0.0; 6]).0.abs() < 1e-12);
+        assert!(information_gain(&s, &m, &[0.0; crate::reward::W_DIM]).0.abs() < 1e-12);
     }
 }

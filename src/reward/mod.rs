@@ -33,7 +33,17 @@ pub type Weights = [f64; W_DIM];
 /// w · x.
 #[inline]
 pub fn dot(a: &Weights, b: &Weights) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+    // Left to right, as with six: a world's padding zeros add exactly 0.
+    a[0] * b[0]
+        + a[1] * b[1]
+        + a[2] * b[2]
+        + a[3] * b[3]
+        + a[4] * b[4]
+        + a[5] * b[5]
+        + a[6] * b[6]
+        + a[7] * b[7]
+        + a[8] * b[8]
+        + a[9] * b[9]
 }
 
 /// ‖w‖.
@@ -50,14 +60,43 @@ pub fn prior_direction(dim: usize, rng: &mut crate::rng::Stream) -> Weights {
     w.map(|x| x / n)
 }
 
-/// Parse `--w-true`-style text: 5 (paper world) or 6 (road world) comma-separated numbers, not
-/// all zero; normalised. The count is checked against the world when the config is checked.
+/// Whether `w` has every sign `signs` requires (+1: ≥ 0, −1: ≤ 0, 0: either).
+#[inline]
+pub fn allowed_by(signs: &[i8; W_DIM], w: &Weights) -> bool {
+    signs
+        .iter()
+        .zip(w)
+        .all(|(&s, &x)| s == 0 || f64::from(s) * x >= 0.0)
+}
+
+/// A reward direction drawn from a prior with required signs: [`prior_direction`] with each
+/// entry of the wrong sign flipped (uniform on the part of the sphere the signs allow; the same
+/// draws as [`prior_direction`] when no sign is required).
+pub fn prior_direction_signed(
+    dim: usize,
+    signs: &[i8; W_DIM],
+    rng: &mut crate::rng::Stream,
+) -> Weights {
+    let w = prior_direction(dim, rng);
+    std::array::from_fn(|i| {
+        if signs[i] != 0 && f64::from(signs[i]) * w[i] < 0.0 {
+            -w[i]
+        } else {
+            w[i]
+        }
+    })
+}
+
+/// Parse `--w-true`-style text: 10 (road world), 6 (road-6) or 5 (paper world) comma-separated
+/// numbers, not all zero; normalised. The count is checked against the world when the config is
+/// checked.
 pub fn parse_weights(s: &str) -> Result<Weights, String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if !(5..=6).contains(&parts.len()) {
+    if !(5..=W_DIM).contains(&parts.len()) {
         return Err(format!(
-            "expected 6 comma-separated numbers (road boundary, lanes, speed, heading, collision, \
-             speed deviation; 5 without the last in the paper world), got {}",
+            "expected 10 comma-separated numbers (road boundary, lanes, speed, heading, \
+             collision, speed deviation, left lane, right lane, roughness, gap; the first 6 in \
+             road-6, the first 5 in the paper world), got {}",
             parts.len()
         ));
     }
@@ -73,10 +112,14 @@ pub fn parse_weights(s: &str) -> Result<Weights, String> {
     normalized(&w)
 }
 
-/// Five or six finite weights, not all zero, scaled to unit norm.
+/// 5 … 10 finite weights, not all zero, scaled to unit norm.
 pub fn normalized(w: &[f64]) -> Result<Weights, String> {
-    let arr: Weights = wire::from_slice(w)
-        .map_err(|_| format!("needs 6 weights (5 in the paper world), got {}", w.len()))?;
+    let arr: Weights = wire::from_slice(w).map_err(|_| {
+        format!(
+            "needs 10 weights (6 in road-6, 5 in the paper world), got {}",
+            w.len()
+        )
+    })?;
     if arr.iter().any(|x| !x.is_finite()) {
         return Err("weights must be finite numbers".into());
     }

@@ -61,6 +61,9 @@ pub struct Posterior {
     pub model: AnswerModel,
     /// d, the number of weights (the world's features); the prior is the unit ball of R^d.
     dim: usize,
+    /// The sign each weight must have (+1: ≥ 0, −1: ≤ 0, 0: either): the prior is the part of
+    /// the ball these allow (the road world's [`crate::world::road_features::WEIGHT_SIGNS`]).
+    signs: [i8; super::W_DIM],
     comparisons: Vec<Comparison>,
     /// I_t·φ_t of each strict answer (P(B | φ) = P(A | −φ)), kept contiguous for the
     /// sampler's inner loop.
@@ -85,10 +88,22 @@ impl Posterior {
         Posterior {
             model: model.into(),
             dim: dim.clamp(1, super::W_DIM),
+            signs: [0; super::W_DIM],
             comparisons: Vec::new(),
             strict: Vec::new(),
             ties: Vec::new(),
         }
+    }
+
+    /// The same prior restricted to the weights with the given signs (+1: ≥ 0, −1: ≤ 0).
+    pub fn with_signs(mut self, signs: [i8; super::W_DIM]) -> Self {
+        self.signs = signs;
+        self
+    }
+
+    /// The signs the prior requires (all 0: the whole ball).
+    pub fn signs(&self) -> &[i8; super::W_DIM] {
+        &self.signs
     }
 
     /// p(w) ← p(w) · f_φ(w) (Alg. 1, line 10). A skip is kept (it counts as a query) but does
@@ -147,7 +162,7 @@ impl Posterior {
     /// log p(w | β, δ) up to a constant (the priors of β and δ not included).
     #[inline]
     pub fn log_density_with(&self, w: &Weights, beta: f64, delta: f64) -> f64 {
-        if dot(w, w) >= 1.0 {
+        if dot(w, w) >= 1.0 || !super::allowed_by(&self.signs, w) {
             return f64::NEG_INFINITY;
         }
         let m = self.model;
@@ -163,20 +178,20 @@ mod tests {
     #[test]
     fn density_by_hand() {
         let mut p = Posterior::prior(UpdateRule::Hinge, 5);
-        let psi = [0.5, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let psi = [0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         p.add(Comparison {
             psi,
             answer: Answer::A,
         });
         // A preferred: w·φ < 0 is penalised by exp(w·φ).
-        assert_eq!(p.log_density(&[0.4, 0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
-        assert!((p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0]) + 0.2).abs() < 1e-15);
+        assert_eq!(p.log_density(&[0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
+        assert!((p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]) + 0.2).abs() < 1e-15);
         assert_eq!(
-            p.log_density(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            p.log_density(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
             f64::NEG_INFINITY
         );
         p.pop();
         assert!(p.is_empty());
-        assert_eq!(p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
+        assert_eq!(p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
     }
 }

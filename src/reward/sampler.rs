@@ -89,12 +89,15 @@ impl AdaptiveMetropolis {
             ..=5 => self.sample_state::<5>(posterior, rng),
             6 => self.sample_state::<6>(posterior, rng),
             7 => self.sample_state::<7>(posterior, rng),
+            8 => self.sample_state::<8>(posterior, rng),
+            10 => self.sample_state::<10>(posterior, rng),
+            11 => self.sample_state::<11>(posterior, rng),
             _ => self.sample_state::<{ W_DIM + 2 }>(posterior, rng),
         }
     }
 
     /// The chain over (w, [log β], [log δ]) with D = d + the number of learned parameters
-    /// (d = the posterior's dimension, 5 or 6).
+    /// (d = the posterior's dimension: 5, 6 or 10).
     fn sample_state<const D: usize>(&self, posterior: &Posterior, rng: &mut Stream) -> Samples {
         let model = posterior.model;
         let dim = posterior.dim();
@@ -116,7 +119,11 @@ impl AdaptiveMetropolis {
         let w_of = |x: &SVector<f64, D>| -> Weights {
             std::array::from_fn(|i| if i < dim { x[i] } else { 0.0 })
         };
+        // Inside the part of the ball the prior's signs allow (0 when it requires none).
         let mut start = SVector::<f64, D>::zeros();
+        for (i, &s) in posterior.signs().iter().enumerate().take(dim) {
+            start[i] = 0.05 * f64::from(s);
+        }
         for (at, p) in [(beta_at, model.beta), (delta_at, model.delta)] {
             if let Some(i) = at {
                 start[i] = p.center().ln();
@@ -236,7 +243,7 @@ mod tests {
         for rule in [UpdateRule::Hinge, UpdateRule::Logistic] {
             let mut p = Posterior::prior(rule, 5);
             p.add(Comparison {
-                psi: [1000.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                psi: [1000.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 answer: Answer::A,
             });
             let s = run(&p, 2, 20_000);

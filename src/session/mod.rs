@@ -28,7 +28,9 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// `likert` phase event records its `scenarios`. Formats 1 and 2 are read as before.
 /// 4: the Likert phase's perturbations differ from the scenario's other items in the cells
 /// they are drawn in (`likert::Visibility::Cells`); formats 1–3 are replanned by distance alone.
-pub const FORMAT_VERSION: u32 = 4;
+/// 5: the road world has ten features; a format 2–4 journal's `road` is read as `road-6` (its
+/// first six, computed exactly as then).
+pub const FORMAT_VERSION: u32 = 5;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

@@ -231,11 +231,11 @@ mod tests {
         let world = World::default();
         let q = Query {
             vars: vec![0.0; 38],
-            psi: [0.0, 0.0, 0.0, 0.5, 0.0, 0.0],
+            psi: [0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             objective: 0.0,
             generator: "test".into(),
         };
-        let w = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0];
+        let w = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let t = Teacher::Flip(0.25);
         let flips = (0..4000)
             .filter(|k| {

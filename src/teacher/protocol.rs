@@ -204,7 +204,7 @@ mod tests {
         let world = World::road();
         let q = Query {
             vars: vec![0.1; crate::world::QUERY_DIM],
-            psi: [0.0; 6],
+            psi: [0.0; crate::reward::W_DIM],
             objective: 0.0,
             generator: "test".into(),
         };

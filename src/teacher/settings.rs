@@ -44,7 +44,7 @@ pub struct OracleSection {
 impl Default for OracleSection {
     fn default() -> Self {
         OracleSection {
-            method: Method::Active.name().into(),
+            method: Method::Plausible.name().into(),
             teacher: "ideal".into(),
             w_true: crate::reward::wire::shown(&default_w_true(crate::world::WorldModel::Road))
                 .to_vec(),

@@ -7,8 +7,8 @@
 use super::{HORIZON, Road, Scalar, State, lift};
 
 /// Capacity of a feature (and weight) vector: the largest world's feature count (the road
-/// world's 6). A world with fewer features leaves the rest at exactly 0.
-pub const FEATURE_DIM: usize = 6;
+/// world's 10). A world with fewer features leaves the rest at exactly 0.
+pub const FEATURE_DIM: usize = 10;
 
 /// Number of features d of the paper's world.
 pub const PAPER_FEATURES: usize = 5;

@@ -8,14 +8,14 @@
 //! **The seam.** A world is its dynamics, its features and its limits; [`World`] dispatches on
 //! [`WorldModel`] to the paper's ([`features`], [`Dynamics::step`]) or the road's
 //! ([`road_features`], [`Dynamics::step_forward`], [`limits`]). The posterior, synthesis, journal
-//! and faces are shared. Feature vectors have a fixed capacity of [`FEATURE_DIM`] = 6 entries; a
-//! world with fewer features (the paper's 5) leaves the rest at exactly 0, so every dot product,
+//! and faces are shared. Feature vectors have a fixed capacity of [`FEATURE_DIM`] = 10 entries; a
+//! world with fewer features (the paper's 5, `road-6`'s 6) leaves the rest at exactly 0, so every dot product,
 //! norm and random draw is that of its own dimension ([`World::feature_count`]).
 //!
 //! ```
 //! use drivepref::world::{HORIZON, World};
 //! let world = World::road();
-//! assert_eq!(world.feature_count(), 6);
+//! assert_eq!(world.feature_count(), 10);
 //! // Rolled out from rest and braking hard, a car of the road world never reverses.
 //! let x0 = [0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0];
 //! let states = world.rollout(&x0, &[[0.0, -1.0]; HORIZON]);
@@ -79,7 +79,7 @@ impl World {
         }
     }
 
-    /// Number of features (and weights) of this world: 5 (paper) or 6 (road).
+    /// Number of features (and weights) of this world: 5 (paper), 10 (road) or 6 (road-6).
     pub fn feature_count(&self) -> usize {
         self.model.feature_count()
     }
@@ -99,35 +99,31 @@ impl World {
     /// scenario and drives must be plausible). The paper's world has none: its queries are
     /// drawn and planned as the original code does.
     pub fn has_limits(&self) -> bool {
-        match self.model {
-            WorldModel::Paper => false,
-            WorldModel::Road => true,
-        }
+        self.model.is_road()
     }
 
     /// The smoothing ε of the dynamics' stop (`v ← (v + √(v² + ε²))/2`), in a world whose cars
     /// never reverse; None where they may.
     pub fn stop_smoothing(&self) -> Option<f64> {
-        match self.model {
-            WorldModel::Paper => None,
-            WorldModel::Road => Some(car::STOP_SMOOTHING),
-        }
+        self.model.is_road().then_some(car::STOP_SMOOTHING)
     }
 
     /// The box of every query variable in this world.
     pub fn bounds(&self) -> Bounds {
-        match self.model {
-            WorldModel::Paper => Bounds::default(),
-            WorldModel::Road => Bounds::road(),
+        if self.model.is_road() {
+            Bounds::road()
+        } else {
+            Bounds::default()
         }
     }
 
     /// One step of the dynamics (eq. 17; in the road world, speed kept ≥ 0).
     #[inline]
     pub fn step<T: Scalar>(&self, x: &State<T>, u: &Control<T>) -> State<T> {
-        match self.model {
-            WorldModel::Paper => self.dynamics.step(x, u),
-            WorldModel::Road => self.dynamics.step_forward(x, u),
+        if self.model.is_road() {
+            self.dynamics.step_forward(x, u)
+        } else {
+            self.dynamics.step(x, u)
         }
     }
 
@@ -158,6 +154,11 @@ impl World {
             WorldModel::Road => pad(&road_features::trajectory_features(
                 &self.road, human, other,
             )),
+            WorldModel::RoadSix => {
+                let f = road_features::trajectory_features(&self.road, human, other);
+                let first: [T; road_features::ROAD6_FEATURES] = std::array::from_fn(|i| f[i]);
+                pad(&first)
+            }
         }
     }
 
@@ -177,6 +178,11 @@ impl World {
 #[inline]
 pub fn pad<T: Scalar, const N: usize>(f: &[T; N]) -> Features<T> {
     std::array::from_fn(|i| if i < N { f[i] } else { lift::<T>(0.0) })
+}
+
+/// A world's weight signs, zero-padded to the capacity.
+pub fn pad_signs<const N: usize>(s: &[i8; N]) -> [i8; FEATURE_DIM] {
+    std::array::from_fn(|i| if i < N { s[i] } else { 0 })
 }
 
 /// The real part of a scalar (the value without derivatives).

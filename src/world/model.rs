@@ -12,26 +12,36 @@ pub enum WorldModel {
     #[default]
     Paper,
     /// Cars that never reverse, a road edge that costs more the further beyond it, collision
-    /// from the continuous motion, speed features for slow / moderate / fast, and a plausible
-    /// other car (drivepref's default).
+    /// from the continuous motion, speed features for slow / moderate / fast, lane choice,
+    /// roughness and the gap kept, and a plausible other car (drivepref's default; ten features).
     Road,
+    /// The road world as journal formats 2–4 drove it: the same dynamics, limits and scenarios,
+    /// its first six features only. Old journals replay in it; `world.model = "road-6"` picks it.
+    #[serde(rename = "road-6")]
+    RoadSix,
 }
 
 impl WorldModel {
-    pub const ALL: [WorldModel; 2] = [WorldModel::Paper, WorldModel::Road];
+    pub const ALL: [WorldModel; 3] = [WorldModel::Paper, WorldModel::Road, WorldModel::RoadSix];
 
     pub fn name(self) -> &'static str {
         match self {
             WorldModel::Paper => "paper",
             WorldModel::Road => "road",
+            WorldModel::RoadSix => "road-6",
         }
+    }
+
+    /// Whether this is a road world (`road` or `road-6`): its dynamics, limits and scenarios.
+    pub fn is_road(self) -> bool {
+        matches!(self, WorldModel::Road | WorldModel::RoadSix)
     }
 
     pub fn parse(s: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|m| m.name() == s)
     }
 
-    /// Number of features (and weights): 5 (paper) or 6 (road).
+    /// Number of features (and weights): 5 (paper), 10 (road) or 6 (road-6).
     pub fn feature_count(self) -> usize {
         self.feature_names().len()
     }
@@ -41,6 +51,19 @@ impl WorldModel {
         match self {
             WorldModel::Paper => &super::features::FEATURE_NAMES,
             WorldModel::Road => &super::road_features::ROAD_FEATURE_NAMES,
+            WorldModel::RoadSix => {
+                &super::road_features::ROAD_FEATURE_NAMES[..super::road_features::ROAD6_FEATURES]
+            }
+        }
+    }
+
+    /// The sign each weight must have under the world's prior (+1: ≥ 0, −1: ≤ 0, 0: either):
+    /// the road world's [`super::road_features::WEIGHT_SIGNS`]; none in `paper` and `road-6`,
+    /// whose prior is the paper's unit ball.
+    pub fn weight_signs(self) -> [i8; super::FEATURE_DIM] {
+        match self {
+            WorldModel::Road => super::pad_signs(&super::road_features::WEIGHT_SIGNS),
+            WorldModel::Paper | WorldModel::RoadSix => [0; super::FEATURE_DIM],
         }
     }
 
@@ -49,6 +72,9 @@ impl WorldModel {
         match self {
             WorldModel::Paper => &super::features::FEATURE_KEYS,
             WorldModel::Road => &super::road_features::ROAD_FEATURE_KEYS,
+            WorldModel::RoadSix => {
+                &super::road_features::ROAD_FEATURE_KEYS[..super::road_features::ROAD6_FEATURES]
+            }
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use super::{
     Bounds, CONTROL_DIM, Control, FEATURE_DIM, Features, HORIZON, STATE_DIM, Scalar, State, World,
-    WorldModel, lift,
+    lift,
 };
 
 /// Number of query variables.
@@ -73,9 +73,10 @@ impl<T: Scalar> QueryVars<T> {
         let rollouts = self.rollouts(world);
         let psi = psi_of(features_of(world, &rollouts));
         let [other, a, b] = rollouts;
-        let penalty = match world.model {
-            WorldModel::Paper => lift::<T>(0.0),
-            WorldModel::Road => super::limits::penalty(&other, &a, &b),
+        let penalty = if world.model.is_road() {
+            super::limits::penalty(&other, &a, &b)
+        } else {
+            lift::<T>(0.0)
         };
         (psi, penalty)
     }
@@ -164,4 +165,4 @@ impl QueryVars<f64> {
 }
 
 /// Dimension check for the feature vector used across the crate.
-const _: () = assert!(FEATURE_DIM == 6 && QUERY_DIM == 38);
+const _: () = assert!(FEATURE_DIM == 10 && QUERY_DIM == 38);

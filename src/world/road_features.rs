@@ -1,8 +1,11 @@
 //! The `road` world's features: what a person sees, in natural units (docs/reference.md, "The `road` world").
 //!
-//! Six features; the first five keep the paper's order and names, the sixth lets a reward prefer
-//! a moderate speed. Each is a mean over the trajectory, so a value reads the same whatever the
-//! horizon. Time steps t = 1..T are the states after each control; collision also looks at the
+//! Ten features; the first five keep the paper's order and names, the sixth lets a reward prefer
+//! a moderate speed, the seventh and eighth a lane (left, right; the middle is "lanes" without
+//! them), the ninth a smooth ride and the tenth a distance kept from the other car beyond
+//! contact. Journals of format ≤ 4 drove the first six only (`road-6`, [`ROAD6_FEATURES`]),
+//! computed exactly as here. Each is a mean over the trajectory (collision and gap: a soft
+//! minimum), so a value reads the same whatever the horizon. Time steps t = 1..T are the states after each control; collision also looks at the
 //! motion *between* states, from x₀ on.
 //!
 //! 1. road boundary: mean of s·softplus((|x| + W/2 − E)/s) / LANE_WIDTH over both sides, the
@@ -18,11 +21,28 @@
 //!    are the distances at which the footprints touch: L and W when the cars are aligned, more
 //!    when the human car is turned (see [`closest_approach`]).
 //! 6. speed deviation: mean ((v − 0.5)/0.5)²: 0 at a moderate 0.5, 1 stopped or at top speed.
+//! 7. left lane: mean exp(−(x − c_left)²/2σ²), c_left = −0.13, the left-hand lane's term of
+//!    "lanes": 1 driving the left lane's centre all along, 0 elsewhere.
+//! 8. right lane: the same for the right-hand lane, c_right = +0.13 (the road points along +y,
+//!    so +x is the right-hand side). The middle lane is lanes − left lane − right lane.
+//! 9. roughness: mean over the steps t = 1..T of (Δθ_t / 0.2)² + (Δv_t / 0.2)², Δ the change from
+//!    x_{t−1} to x_t: 0 straight on at a steady speed, 1 turning 0.2 rad (11.5°) or changing speed
+//!    by 0.2 every 0.2 s step (half the most the controls can do at top speed).
+//! 10. gap: the smallest gap between the two footprints over the motion, in units of two car
+//!    lengths, saturating: tanh(g*/(2L)) (0 touching, 0.46 one car length, 0.76 two, 1 far). g* is a soft minimum (temperature 0.005 road units) over
+//!    the steps of the gap g_t at each step's closest approach (the point of [`closest_approach`]):
+//!    with (a, c) that point in the other car's frame scaled by (A, C), g_t = √(ĝ_a² + ĝ_c²),
+//!    ĝ_a = A·r(√(a² + 10⁻⁸) − 1), ĝ_c = C·r(√(c² + 10⁻⁸) − 1), r(z) = 0.02·softplus(z/0.02): the
+//!    box distance between the footprints, 0 when they touch: "keep well clear" rather than
+//!    "don't touch".
 
 use super::{HORIZON, Road, Scalar, State, lift, value};
 
 /// Number of features of the road world.
-pub const ROAD_FEATURES: usize = 6;
+pub const ROAD_FEATURES: usize = 10;
+
+/// Number of features of the road world of journal formats 2–4 (`road-6`): the first six.
+pub const ROAD6_FEATURES: usize = 6;
 
 /// Feature names, in order.
 pub const ROAD_FEATURE_NAMES: [&str; ROAD_FEATURES] = [
@@ -32,6 +52,10 @@ pub const ROAD_FEATURE_NAMES: [&str; ROAD_FEATURES] = [
     "heading",
     "collision",
     "speed deviation",
+    "left lane",
+    "right lane",
+    "roughness",
+    "gap",
 ];
 
 /// Short names (file keys).
@@ -42,7 +66,17 @@ pub const ROAD_FEATURE_KEYS: [&str; ROAD_FEATURES] = [
     "heading",
     "collision",
     "speed_deviation",
+    "left_lane",
+    "right_lane",
+    "roughness",
+    "gap",
 ];
+
+/// The sign of each weight that no driver disputes, the road world's prior
+/// ([`crate::reward::Posterior::with_signs`]): nobody wants to be beyond the road edge (≤ 0),
+/// to drive across the road rather than along it (heading ≥ 0), contact (≤ 0), a rough ride
+/// (≤ 0) or a smaller gap to the other car (≥ 0). 0: either sign (lanes, speeds, lane choice).
+pub const WEIGHT_SIGNS: [i8; ROAD_FEATURES] = [-1, 0, 0, 1, -1, 0, 0, 0, -1, 1];
 
 /// Car length (road units): the original's sprite length (visual.py `CAR_SCALE`).
 pub const CAR_LENGTH: f64 = 0.15;
@@ -56,6 +90,16 @@ pub const MODERATE_SPEED: f64 = 0.5;
 pub const HEADING_UNIT_RAD: f64 = std::f64::consts::PI / 6.0;
 /// Temperature of the soft minimum over the steps' closest approaches (in q units).
 pub const COLLISION_SOFTMIN: f64 = 0.25;
+/// The heading change (radians per step) and the speed change (per step) that cost 1 in
+/// roughness.
+pub const ROUGH_HEADING: f64 = 0.2;
+pub const ROUGH_SPEED: f64 = 0.2;
+/// Temperature of the soft minimum over the steps' gaps (road units).
+pub const GAP_SOFTMIN: f64 = 0.005;
+/// Smoothing of the gap's ramp r(z), in units of the touching distance.
+pub const GAP_RAMP: f64 = 0.02;
+/// The gap feature's unit, in car lengths (it saturates beyond).
+pub const GAP_UNIT: f64 = 2.0;
 
 /// log(1 + eˣ), stable for either sign.
 #[inline]
@@ -86,6 +130,40 @@ pub fn closest_approach<T: Scalar>(
     o0: &State<T>,
     o1: &State<T>,
 ) -> T {
+    let p = closest_point(h0, h1, o0, o1);
+    p.a * p.a + p.c * p.c
+}
+
+/// The point of a step's closest approach in the other car's frame, scaled by the distances at
+/// which the footprints touch: (a, c) = (along / A, across / C), contact at a² + c² = 1.
+#[derive(Clone, Copy, Debug)]
+pub struct Approach<T> {
+    pub a: T,
+    pub c: T,
+    /// 1/A and 1/C (road units⁻¹).
+    pub inv_a: T,
+    pub inv_c: T,
+}
+
+impl<T: Scalar> Approach<T> {
+    /// The gap g between the footprints at this point (road units; 0 when they touch): the box
+    /// distance with a smooth ramp (the road world's feature 10).
+    pub fn gap(&self) -> T {
+        let eps = lift::<T>(1e-8);
+        let ramp = |z: T| softplus(z * (1.0 / GAP_RAMP)) * GAP_RAMP;
+        let ga = ramp((self.a * self.a + eps).sqrt() - lift::<T>(1.0)) / self.inv_a;
+        let gc = ramp((self.c * self.c + eps).sqrt() - lift::<T>(1.0)) / self.inv_c;
+        (ga * ga + gc * gc).sqrt()
+    }
+}
+
+/// The closest approach of one step (see [`closest_approach`]).
+pub fn closest_point<T: Scalar>(
+    h0: &State<T>,
+    h1: &State<T>,
+    o0: &State<T>,
+    o1: &State<T>,
+) -> Approach<T> {
     let (sin, cos) = o0[2].sin_cos();
     // The footprints touch when the centres are (along, across) = (A, C) apart: the other car's
     // half-length (half-width) plus the human car's half-extent along (across) the other car,
@@ -117,8 +195,12 @@ pub fn closest_approach<T: Scalar>(
             s
         }
     };
-    let (a, c) = (a0 + da * s, c0 + dc * s);
-    a * a + c * c
+    Approach {
+        a: a0 + da * s,
+        c: c0 + dc * s,
+        inv_a,
+        inv_c,
+    }
 }
 
 /// Soft minimum q_k − τ·ln Σ exp(−(q_t − q_k)/τ), k the smallest (exact and smooth).
@@ -133,7 +215,8 @@ pub fn soft_min<T: Scalar>(q: &[T], tau: f64) -> T {
     q[k] - sum.ln() * tau
 }
 
-/// Φ of the human trajectory `human` (x₀ … x_T) beside the other car's `other` (x₀ … x_T).
+/// Φ of the human trajectory `human` (x₀ … x_T) beside the other car's `other` (x₀ … x_T): all
+/// ten features (a `road-6` world reads the first six).
 pub fn trajectory_features<T: Scalar>(
     road: &Road,
     human: &[State<T>; HORIZON + 1],
@@ -142,23 +225,38 @@ pub fn trajectory_features<T: Scalar>(
     let zero = lift::<T>(0.0);
     let (mut edge, mut lanes, mut speed, mut heading, mut deviation) =
         (zero, zero, zero, zero, zero);
+    let (mut left, mut right, mut rough) = (zero, zero, zero);
     let inv_sigma2 = -0.5 / (road.sigma * road.sigma);
-    for h in &human[1..] {
+    let last_lane = road.lane_centres.len() - 1;
+    for (t, h) in human.iter().enumerate().skip(1) {
         let x = h[0];
         edge += beyond_edge(road, x);
-        for c in road.lane_centres {
+        for (i, c) in road.lane_centres.into_iter().enumerate() {
             let d = x - lift::<T>(c);
-            lanes += (d * d * inv_sigma2).exp();
+            let g = (d * d * inv_sigma2).exp();
+            lanes += g;
+            if i == 0 {
+                left += g;
+            } else if i == last_lane {
+                right += g;
+            }
         }
         speed += h[3];
         heading += lift::<T>(1.0) - h[2].sin();
         let dv = (h[3] - lift::<T>(MODERATE_SPEED)) * (1.0 / MODERATE_SPEED);
         deviation += dv * dv;
+        let prev = &human[t - 1];
+        let turn = (h[2] - prev[2]) * (1.0 / ROUGH_HEADING);
+        let brake = (h[3] - prev[3]) * (1.0 / ROUGH_SPEED);
+        rough += turn * turn + brake * brake;
     }
-    let q: [T; HORIZON] = std::array::from_fn(|t| {
-        closest_approach(&human[t], &human[t + 1], &other[t], &other[t + 1])
+    let approach: [Approach<T>; HORIZON] = std::array::from_fn(|t| {
+        closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1])
     });
+    let q = approach.map(|p| p.a * p.a + p.c * p.c);
     let collision = (soft_min(&q, COLLISION_SOFTMIN) * -0.5).exp();
+    let gaps = approach.map(|p| p.gap());
+    let gap = (soft_min(&gaps, GAP_SOFTMIN) * (1.0 / (GAP_UNIT * CAR_LENGTH))).tanh();
     let n = 1.0 / HORIZON as f64;
     [
         edge * (n / super::road::LANE_WIDTH),
@@ -167,6 +265,10 @@ pub fn trajectory_features<T: Scalar>(
         heading * (-n / (1.0 - HEADING_UNIT_RAD.cos())),
         collision,
         deviation * n,
+        left * n,
+        right * n,
+        rough * n,
+        gap,
     ]
 }
 

@@ -327,9 +327,10 @@ mod feasibility {
     #[test]
     fn every_builtin_scenario_can_be_driven_without_contact() {
         for world in [World::road(), World::paper()] {
-            let careful = match world.model {
-                crate::world::WorldModel::Road => [-0.4, 0.2, 0.0, 0.1, -1.0, -0.1],
-                crate::world::WorldModel::Paper => [-0.4, 0.2, 0.0, 0.1, -1.0, 0.0],
+            let careful = if world.model.is_road() {
+                [-0.4, 0.2, 0.0, 0.1, -1.0, -0.1, 0.0, 0.0, 0.0, 0.0]
+            } else {
+                [-0.4, 0.2, 0.0, 0.1, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
             };
             let settings = crate::query::SynthesisConfig::default().planner;
             let mut tight = Vec::new();
@@ -340,10 +341,7 @@ mod feasibility {
                 let other = s.other_trajectory(&world);
                 let seen = Seen::watch(&world.road, &human.states, &other.states);
                 // The paper's world has no contact feature to keep a margin by; contact-free there.
-                let margin = match world.model {
-                    crate::world::WorldModel::Road => 0.03,
-                    crate::world::WorldModel::Paper => 1e-9,
-                };
+                let margin = if world.model.is_road() { 0.03 } else { 1e-9 };
                 if seen.min_gap < margin || seen.off_road {
                     tight.push(format!("{}: {seen:?}", sc.name));
                 }

@@ -15,18 +15,29 @@ pub const PAPER_W_TRUE: [f64; FEATURE_DIM] = [
     0.87186561,
     -0.43615655,
     0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
 ];
 
-/// The road world's default w_true: a driver who stays on the road and in a lane centre, drives
-/// along the road at a moderate speed a little above 0.5, and keeps clear of the other car
-/// (road boundary, lanes, speed, heading, collision, speed deviation; normalised when checked).
-pub const ROAD_W_TRUE: [f64; FEATURE_DIM] = [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4];
+/// The road world's default w_true: a driver who stays on the road and in a lane centre (the
+/// right-hand lane a little more than the others), drives along the road at a moderate speed a
+/// little above 0.5 and smoothly, and keeps clear of the other car (the ten features in order;
+/// normalised when checked).
+pub const ROAD_W_TRUE: [f64; FEATURE_DIM] =
+    [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4, -0.05, 0.1, -0.15, 0.25];
+
+/// `road-6`'s default w_true (the road world's of journal formats 2–4): road boundary, lanes,
+/// speed, heading, collision, speed deviation.
+pub const ROAD6_W_TRUE: [f64; FEATURE_DIM] = [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4, 0.0, 0.0, 0.0, 0.0];
 
 /// The default w_true of a world, as written in config.toml.
 pub fn default_w_true(model: WorldModel) -> [f64; FEATURE_DIM] {
     match model {
         WorldModel::Paper => PAPER_W_TRUE,
         WorldModel::Road => ROAD_W_TRUE,
+        WorldModel::RoadSix => ROAD6_W_TRUE,
     }
 }
 
