@@ -28,7 +28,9 @@ pub use crate::query::settings::SynthesisSection;
 pub use crate::reward::settings::PosteriorSection;
 pub use crate::teacher::settings::{OracleConfig, OracleSection};
 pub use crate::tui_settings::{PlotStyle, TuiConfig, TuiSection};
-pub use crate::world::settings::{PAPER_W_TRUE, ROAD_W_TRUE, ROAD6_W_TRUE, WorldSection, default_w_true};
+pub use crate::world::settings::{
+    PAPER_W_TRUE, ROAD_W_TRUE, ROAD6_W_TRUE, WorldSection, default_w_true,
+};
 
 /// The whole configuration as written in a file (unchecked).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -273,7 +275,7 @@ mod tests {
                 "posterior.samples",
             ),
             (
-                text.replace("method = \"active\"", "method = \"passive\""),
+                text.replace("method = \"plausible\"", "method = \"passive\""),
                 "oracle.method",
             ),
         ];
@@ -301,7 +303,7 @@ mod tests {
         let w = parse_weights("0, 0, 0, 0, 0, -3").expect("ok");
         assert_eq!(w, [0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0]);
         assert!(parse_weights("1,2,3").is_err());
-        assert!(parse_weights("1,2,3,4,5,6,7").is_err());
+        assert!(parse_weights("1,2,3,4,5,6,7,8,9,10,11").is_err());
         assert!(parse_weights("1,2,3,x,5").is_err());
         assert!(parse_weights("0,0,0,0,0").is_err());
         assert!((crate::reward::norm(&PAPER_W_TRUE) - 1.0).abs() < 1e-6);

@@ -66,7 +66,7 @@ impl Default for EngineConfig {
             model: posterior.model,
             sampler: posterior.sampler,
             synthesis,
-            method: Method::Active,
+            method: Method::Plausible,
             space: QuerySpace::Trajectories,
             seed: crate::rng::DEFAULT_SEED,
             likert_visibility: Visibility::default(),

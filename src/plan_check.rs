@@ -67,7 +67,12 @@ pub fn plan_check(
     let mut worst_gap = 0.0f64;
     let mut times = Vec::new();
     for _ in 0..weights {
-        let w = random_unit(&mut rng, world.feature_count());
+        // A reward of the world's prior (the signs no driver disputes: what the planner is asked
+        // to drive), and its opposite (relative reward's worst drive).
+        let w = crate::reward::fold_signs(
+            &random_unit(&mut rng, world.feature_count()),
+            &world.model.weight_signs(),
+        );
         let minus_w = w.map(|x| -x);
         for sc in scenarios {
             let s = &sc.scenario;

@@ -270,7 +270,7 @@ fn a_scenario_file_is_driven_and_its_errors_name_file_line_and_key() {
     assert_ne!(mine, text);
     let good = dir.join("mine.toml");
     std::fs::write(&good, &mine).expect("write");
-    let w = "--weights=-0.4,0.2,0.3,0.1,-0.8,-0.1";
+    let w = "--weights=-0.4,0.2,0.3,0.1,-0.8,-0.1,0,0.1,-0.1,0.2";
     let doc = drive_json(&[w, "--scenario", s(&good)]);
     check_document(&doc, &["my-brake"]);
 
@@ -327,7 +327,7 @@ fn what_cannot_be_driven_is_refused() {
         (vec!["--weights", s(&j)], "s.jsonl"),
         (vec!["--session", s(&garbage)], "garbage.toml:1"),
         (vec!["--session", s(&missing)], "missing.toml"),
-        (vec!["--weights", "1,2,3"], "expected 6"),
+        (vec!["--weights", "1,2,3"], "expected 10"),
         (
             vec!["--session", s(&j), "--scenario", "no-such"],
             "brake-ahead",

@@ -30,7 +30,7 @@ fn prints_one_line_per_query_and_the_final_line() {
     let last = lines[6];
     let fields: Vec<&str> = last.split(' ').collect();
     assert_eq!(fields[0], "final:");
-    assert_eq!(fields[1], "method=active");
+    assert_eq!(fields[1], "method=plausible");
     assert_eq!(fields[2], "queries=6");
     for (f, key) in fields[3..].iter().zip([
         "m=",
@@ -97,9 +97,9 @@ fn json_lines_with_a_summary() {
         assert_eq!(r["query"], k + 1);
         assert!(r["m"].is_f64() && r["ms"].is_f64());
         assert!(r["answer"] == "A" || r["answer"] == "B");
-        // The road world's six features (the sixth written unless exactly 0).
-        let n = r["psi"].as_array().map(Vec::len);
-        assert!(n == Some(6) || n == Some(5), "{r}");
+        // The road world's ten features (trailing exact zeros left out, never fewer than 5).
+        let n = r["psi"].as_array().map_or(0, Vec::len);
+        assert!((5..=10).contains(&n), "{r}");
     }
     assert!(
         rows[3]["relative_reward"].is_f64(),
@@ -191,11 +191,11 @@ fn missing_config_file() {
 #[test]
 fn malformed_w_true_and_teacher() {
     for (flag, value, says) in [
-        ("--w-true", "1,2,3", "expected 6"),
+        ("--w-true", "1,2,3", "expected 10"),
         (
             "--w-true",
             "1,2,3,4,5",
-            "needs 6 weights for world.model = \"road\"",
+            "needs 10 weights for world.model = \"road\"",
         ),
         ("--w-true", "0,0,x,0,1", "`x` is not a number"),
         ("--w-true", "0,0,0,0,0", "all be zero"),
@@ -211,7 +211,13 @@ fn malformed_w_true_and_teacher() {
 
 #[test]
 fn negative_w_true_is_a_value_not_a_flag() {
-    let o = run(&["oracle", "--queries", "2", "--w-true", "-1,0,0,1,0,0"]);
+    let o = run(&[
+        "oracle",
+        "--queries",
+        "2",
+        "--w-true",
+        "-1,0,0,1,0,0,0,0,0,0",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = run(&[
         "oracle",

@@ -363,7 +363,21 @@ fn torn_lines_and_an_unterminated_header_lose_nothing() {
 #[test]
 fn older_journals_read_and_recorded_scenarios_are_checked() {
     let dir = temp_dir("hostile-format2");
-    let (j, _) = journals(&dir);
+    // The road world of format 2 is today's `road-6`: a journal of it, rewritten as format 2.
+    let j = dir.join("j.jsonl").display().to_string();
+    let out = run(&[
+        "oracle",
+        "--queries",
+        "4",
+        "--likert",
+        "--teacher",
+        "persona:cautious",
+        "--preset",
+        "road-6",
+        "--session",
+        &j,
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
     let text = std::fs::read_to_string(&j).expect("journal");
     let old: Vec<String> = text
         .lines()
@@ -374,6 +388,7 @@ fn older_journals_read_and_recorded_scenarios_are_checked() {
                 o.remove("scenarios");
                 if o.get("type").and_then(|t| t.as_str()) == Some("header") {
                     o.insert("format".into(), 2.into());
+                    o["config"]["world"]["model"] = "road".into();
                 }
             }
             v.to_string()

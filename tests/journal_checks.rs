@@ -19,8 +19,18 @@ fn refused(args: &[&str], code: i32, needle: &str) {
 
 /// A 4-answer oracle journal with a whole Likert phase (30 ratings, then `end`).
 fn likert_journal(dir: &Path) -> String {
+    likert_journal_with(dir, &[])
+}
+
+/// The same in `road-6`, the road world of journal formats 2–4: what an older journal's `road`
+/// is, so that it can be rewritten as one ([`as_format_2`]).
+fn old_likert_journal(dir: &Path) -> String {
+    likert_journal_with(dir, &["--preset", "road-6"])
+}
+
+fn likert_journal_with(dir: &Path, extra: &[&str]) -> String {
     let j = dir.join("base.jsonl").display().to_string();
-    let out = run(&[
+    let mut args = vec![
         "oracle",
         "--queries",
         "4",
@@ -29,9 +39,20 @@ fn likert_journal(dir: &Path) -> String {
         "persona:cautious",
         "--session",
         &j,
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let out = run(&args);
     assert!(out.status.success(), "{}", stderr(&out));
     j
+}
+
+/// A format-2 header: the format, and the world as such a journal names it (`road`, read as
+/// `road-6`).
+fn as_format_2(o: &mut serde_json::Map<String, serde_json::Value>) {
+    o.insert("format".into(), 2.into());
+    if o["config"]["world"]["model"] == "road-6" {
+        o["config"]["world"]["model"] = "road".into();
+    }
 }
 
 fn lines_of(path: &str) -> Vec<String> {
@@ -195,7 +216,7 @@ fn export_accepts(path: &str) -> bool {
 #[test]
 fn likert_edits_fail_verify_and_export_and_the_corpus_agrees() {
     let dir = temp_dir("journal-checks");
-    let base = likert_journal(&dir);
+    let base = old_likert_journal(&dir);
     let text = lines_of(&base);
     assert_eq!(verdicts(&base).0, Some(0));
     let edits = likert_edits();
@@ -238,7 +259,7 @@ fn likert_edits_fail_verify_and_export_and_the_corpus_agrees() {
                     o.remove("item");
                     o.remove("scenarios");
                     if o.get("type").and_then(|t| t.as_str()) == Some("header") {
-                        o.insert("format".into(), 2.into());
+                        as_format_2(o);
                     }
                 }
             })
@@ -361,7 +382,7 @@ fn a_format_1_header_with_an_empty_config_reads_as_its_day() {
 #[test]
 fn a_huge_recorded_likert_weight_is_refused_and_never_planned() {
     let dir = temp_dir("journal-huge-weight");
-    let base = likert_journal(&dir);
+    let base = old_likert_journal(&dir);
     let text = lines_of(&base);
     let huge = |l: &str| edit(l, |v| v["weights"][0] = 1e308.into());
     let mut f3 = text.clone();
@@ -375,7 +396,7 @@ fn a_huge_recorded_likert_weight_is_refused_and_never_planned() {
                     o.remove("item");
                     o.remove("scenarios");
                     if o.get("type").and_then(|t| t.as_str()) == Some("header") {
-                        o.insert("format".into(), 2.into());
+                        as_format_2(o);
                     }
                 }
             })
@@ -417,7 +438,13 @@ fn a_huge_recorded_likert_weight_is_refused_and_never_planned() {
 
 #[test]
 fn relative_reward_is_in_0_1_or_undefined() {
-    let out = run(&["oracle", "--queries", "10", "--w-true", "1,0,0,0,0,0"]);
+    let out = run(&[
+        "oracle",
+        "--queries",
+        "10",
+        "--w-true",
+        "1,0,0,0,0,0,0,0,0,0",
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let o = stdout(&out);
     let mut seen = 0;
@@ -438,7 +465,7 @@ fn relative_reward_is_in_0_1_or_undefined() {
         "--queries",
         "10",
         "--w-true",
-        "1,0,0,0,0,0",
+        "1,0,0,0,0,0,0,0,0,0",
         "--json",
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
@@ -518,7 +545,7 @@ fn weight_files_name_themselves_and_their_schema_is_checked() {
     refused(
         &["oracle", "--queries", "2", "--w-true", &p],
         2,
-        &format!("{p}: w_true: needs 6"),
+        &format!("{p}: w_true: needs 10"),
     );
     // An export of another schema.
     let p = write_file(

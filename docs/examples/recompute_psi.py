@@ -36,7 +36,7 @@ def softplus(z):
     return z + math.log1p(math.exp(-z)) if z > 0 else math.log1p(math.exp(z))
 
 
-def closest_approach(h0, h1, o0, o1):
+def closest_point(h0, h1, o0, o1):
     sin_r, cos_r = math.sin(o0[2]), math.cos(o0[2])
     delta = ((h0[2] - o0[2]) + (h1[2] - o1[2])) / 2
     s = math.sqrt(math.sin(delta) ** 2 + 1e-8)
@@ -53,21 +53,37 @@ def closest_approach(h0, h1, o0, o1):
     da, dc = a1 - a0, c1 - c0
     n2 = da * da + dc * dc
     sigma = 0.0 if n2 < 1e-18 else min(max(-(a0 * da + c0 * dc) / n2, 0.0), 1.0)
-    return (a0 + sigma * da) ** 2 + (c0 + sigma * dc) ** 2
+    return a0 + sigma * da, c0 + sigma * dc, big_a, big_c
 
 
-def features(h, o):
-    edge = lanes = speed = heading = deviation = 0.0
-    for s in h[1:]:
+def gap(a, c, big_a, big_c):
+    ramp = lambda z: 0.02 * softplus(z / 0.02)
+    ga = big_a * ramp(math.sqrt(a * a + 1e-8) - 1)
+    gc = big_c * ramp(math.sqrt(c * c + 1e-8) - 1)
+    return math.sqrt(ga * ga + gc * gc)
+
+
+def soft_min(values, tau):
+    k = min(values)
+    return k - tau * math.log(sum(math.exp(-(v - k) / tau) for v in values))
+
+
+def features(h, o, count):
+    edge = lanes = speed = heading = deviation = left = right = rough = 0.0
+    for t in range(1, 6):
+        s, prev = h[t], h[t - 1]
         x = s[0]
         edge += 0.01 * softplus((x + W / 2 - EDGE) / 0.01) + 0.01 * softplus((-x + W / 2 - EDGE) / 0.01)
         lanes += sum(math.exp(-((x - c) ** 2) / (2 * SIGMA**2)) for c in CENTRES)
         speed += s[3]
         heading += 1 - math.sin(s[2])
         deviation += ((s[3] - 0.5) / 0.5) ** 2
-    q = [closest_approach(h[t], h[t + 1], o[t], o[t + 1]) for t in range(5)]
-    qk = min(q)
-    q_soft = qk - 0.25 * math.log(sum(math.exp(-(qt - qk) / 0.25) for qt in q))
+        left += math.exp(-((x - CENTRES[0]) ** 2) / (2 * SIGMA**2))
+        right += math.exp(-((x - CENTRES[2]) ** 2) / (2 * SIGMA**2))
+        rough += ((s[2] - prev[2]) / 0.2) ** 2 + ((s[3] - prev[3]) / 0.2) ** 2
+    points = [closest_point(h[t], h[t + 1], o[t], o[t + 1]) for t in range(5)]
+    q_soft = soft_min([a * a + c * c for a, c, _, _ in points], 0.25)
+    g_soft = soft_min([gap(*p) for p in points], 0.005)
     return [
         edge / 5 / LANE,
         lanes / 5,
@@ -75,7 +91,11 @@ def features(h, o):
         -heading / 5 / (1 - math.cos(math.pi / 6)),
         math.exp(-q_soft / 2),
         deviation / 5,
-    ]
+        left / 5,
+        right / 5,
+        rough / 5,
+        math.tanh(g_soft / (2 * L)),
+    ][:count]
 
 
 def main(path):
@@ -83,7 +103,12 @@ def main(path):
     with open(path, encoding="utf-8") as f:
         header = json.loads(f.readline())
         world = header["config"]["world"]
-        if world.get("model") != "road":
+        # A journal of format 2-4 drove the road world's first six features (`road-6`).
+        model = world.get("model")
+        if model == "road" and header["format"] <= 4:
+            model = "road-6"
+        count = {"road": 10, "road-6": 6}.get(model)
+        if count is None:
             sys.exit("a road-world journal is needed")
         dt, alpha = world["dt"], world["friction"]
         for line in f:
@@ -95,12 +120,13 @@ def main(path):
             other = rollout(v[4:8], controls(8), dt, alpha)
             a = rollout(v[0:4], controls(18), dt, alpha)
             b = rollout(v[0:4], controls(28), dt, alpha)
-            fa, fb = features(a, other), features(b, other)
+            fa, fb = features(a, other, count), features(b, other, count)
             psi = [x - y for x, y in zip(fa, fb)]
             norm = math.sqrt(sum(x * x for x in psi))
             if norm > 1:
                 psi = [x / norm for x in psi]
-            worst = max(worst, max(abs(x - y) for x, y in zip(psi, ev["psi"])))
+            written = ev["psi"] + [0.0] * (count - len(ev["psi"]))  # trailing zeros left out
+            worst = max(worst, max(abs(x - y) for x, y in zip(psi, written)))
             x_max = max(abs(s[0]) for s in a[1:] + b[1:])
             if x_max > widest[0]:
                 widest = (x_max, ev["index"])

@@ -254,8 +254,16 @@ mod tests {
     fn identical_trajectories_remove_nothing() {
         let s = samples(&[[0.5, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]]);
         let hinge: AnswerModel = UpdateRule::Hinge.into();
-        assert_eq!(volume_removal(&s, &hinge, &[0.0; crate::reward::W_DIM]).0, 0.0);
+        assert_eq!(
+            volume_removal(&s, &hinge, &[0.0; crate::reward::W_DIM]).0,
+            0.0
+        );
         let m: AnswerModel = UpdateRule::Logistic.into();
-        assert!(information_gain(&s, &m, &[0.0; crate::reward::W_DIM]).0.abs() < 1e-12);
+        assert!(
+            information_gain(&s, &m, &[0.0; crate::reward::W_DIM])
+                .0
+                .abs()
+                < 1e-12
+        );
     }
 }

@@ -3,7 +3,7 @@
 //! ```
 //! use drivepref::reward::{normalized, parse_weights};
 //! let w = parse_weights("0, 0, 0, 2, 0").unwrap();
-//! assert_eq!(w, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+//! assert_eq!(w[..6], [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
 //! assert!(normalized(&[0.0; 5]).is_err());
 //! ```
 
@@ -77,7 +77,12 @@ pub fn prior_direction_signed(
     signs: &[i8; W_DIM],
     rng: &mut crate::rng::Stream,
 ) -> Weights {
-    let w = prior_direction(dim, rng);
+    fold_signs(&prior_direction(dim, rng), signs)
+}
+
+/// `w` with each entry of a sign `signs` forbids flipped (a draw from a symmetric distribution
+/// becomes a draw from its part the signs allow).
+pub fn fold_signs(w: &Weights, signs: &[i8; W_DIM]) -> Weights {
     std::array::from_fn(|i| {
         if signs[i] != 0 && f64::from(signs[i]) * w[i] < 0.0 {
             -w[i]

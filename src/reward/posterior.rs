@@ -184,14 +184,23 @@ mod tests {
             answer: Answer::A,
         });
         // A preferred: w·φ < 0 is penalised by exp(w·φ).
-        assert_eq!(p.log_density(&[0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
-        assert!((p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]) + 0.2).abs() < 1e-15);
+        assert_eq!(
+            p.log_density(&[0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            0.0
+        );
+        assert!(
+            (p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]) + 0.2).abs()
+                < 1e-15
+        );
         assert_eq!(
             p.log_density(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
             f64::NEG_INFINITY
         );
         p.pop();
         assert!(p.is_empty());
-        assert_eq!(p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]), 0.0);
+        assert_eq!(
+            p.log_density(&[-0.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            0.0
+        );
     }
 }

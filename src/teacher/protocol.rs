@@ -218,7 +218,7 @@ mod tests {
             assert!(v[side]["human"][0]["heading"].is_number());
         }
         let h = hello(&world, 20, true);
-        assert_eq!(h["world"]["features"].as_array().map(Vec::len), Some(6));
+        assert_eq!(h["world"]["features"].as_array().map(Vec::len), Some(10));
         assert_eq!(h["protocol"], PROTOCOL);
         let no_trajectories = Query {
             vars: Vec::new(),

@@ -266,6 +266,11 @@ fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
     frame.render_widget(b, area);
     let bar_w = if inner.width >= 34 { 15 } else { 9 };
     let mut lines: Vec<Line> = Vec::new();
+    // What just happened first: with ten weights below, the panel's foot may be cut off.
+    if !app.status.is_empty() {
+        lines.push(Line::raw(app.status.clone()));
+        lines.push(Line::raw(""));
+    }
     if let Some(q) = &app.query {
         for (i, name) in q.world.feature_names().iter().enumerate() {
             let name: String = name.chars().take(10).collect();
@@ -315,9 +320,6 @@ fn draw_side(app: &App, frame: &mut Frame, area: Rect) {
                 bold(app),
             ));
         }
-    }
-    if !app.status.is_empty() {
-        lines.push(Line::raw(app.status.clone()));
     }
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }

@@ -250,9 +250,8 @@ pub fn trajectory_features<T: Scalar>(
         let brake = (h[3] - prev[3]) * (1.0 / ROUGH_SPEED);
         rough += turn * turn + brake * brake;
     }
-    let approach: [Approach<T>; HORIZON] = std::array::from_fn(|t| {
-        closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1])
-    });
+    let approach: [Approach<T>; HORIZON] =
+        std::array::from_fn(|t| closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1]));
     let q = approach.map(|p| p.a * p.a + p.c * p.c);
     let collision = (soft_min(&q, COLLISION_SOFTMIN) * -0.5).exp();
     let gaps = approach.map(|p| p.gap());

@@ -30,7 +30,8 @@ pub const ROAD_W_TRUE: [f64; FEATURE_DIM] =
 
 /// `road-6`'s default w_true (the road world's of journal formats 2–4): road boundary, lanes,
 /// speed, heading, collision, speed deviation.
-pub const ROAD6_W_TRUE: [f64; FEATURE_DIM] = [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4, 0.0, 0.0, 0.0, 0.0];
+pub const ROAD6_W_TRUE: [f64; FEATURE_DIM] =
+    [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4, 0.0, 0.0, 0.0, 0.0];
 
 /// The default w_true of a world, as written in config.toml.
 pub fn default_w_true(model: WorldModel) -> [f64; FEATURE_DIM] {
