@@ -29,12 +29,12 @@
 //!    x_{t−1} to x_t: 0 straight on at a steady speed, 1 turning 0.2 rad (11.5°) or changing speed
 //!    by 0.2 every 0.2 s step (half the most the controls can do at top speed).
 //! 10. gap: the smallest gap between the two footprints over the motion, in units of two car
-//!    lengths, saturating: tanh(g*/(2L)) (0 touching, 0.46 one car length, 0.76 two, 1 far). g* is a soft minimum (temperature 0.005 road units) over
-//!    the steps of the gap g_t at each step's closest approach (the point of [`closest_approach`]):
-//!    with (a, c) that point in the other car's frame scaled by (A, C), g_t = √(ĝ_a² + ĝ_c²),
-//!    ĝ_a = A·r(√(a² + 10⁻⁸) − 1), ĝ_c = C·r(√(c² + 10⁻⁸) − 1), r(z) = 0.02·softplus(z/0.02): the
-//!    box distance between the footprints, 0 when they touch: "keep well clear" rather than
-//!    "don't touch".
+//!     lengths, saturating: tanh(g*/(2L)) (0 touching, 0.46 one car length, 0.76 two, 1 far).
+//!     g* is a soft minimum (temperature 0.005 road units) over the steps of the gap g_t at each step's closest approach (the point of [`closest_approach`]):
+//!     with (a, c) that point in the other car's frame scaled by (A, C), g_t = √(ĝ_a² + ĝ_c²),
+//!     ĝ_a = A·r(√(a² + 10⁻⁸) − 1), ĝ_c = C·r(√(c² + 10⁻⁸) − 1), r(z) = 0.02·softplus(z/0.02): the
+//!     box distance between the footprints, 0 when they touch: "keep well clear" rather than
+//!     "don't touch".
 
 use super::{HORIZON, Road, Scalar, State, lift, value};
 
