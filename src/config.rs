@@ -112,7 +112,10 @@ impl Config {
             // prior and active synthesis (to compare against, and what old journals ran).
             "road-6" => (
                 WorldModel::RoadSix,
-                PosteriorSection::default(),
+                PosteriorSection {
+                    chains: 1,
+                    ..PosteriorSection::default()
+                },
                 SynthesisSection::default().acquisition,
                 true,
                 Method::Active,
@@ -164,6 +167,10 @@ impl Config {
             cfg.oracle.w_true = crate::reward::wire::shown(&PAPER_W_TRUE).to_vec();
         } else if format < 5 {
             cfg.oracle.w_true = crate::reward::wire::shown(&ROAD6_W_TRUE).to_vec();
+        }
+        if format < 5 {
+            // One chain per query until format 5 (no `chains` key).
+            cfg.posterior.chains = 1;
         }
         cfg
     }

@@ -81,6 +81,12 @@ impl Stream {
     }
 
     /// A uniform draw in [0, 1) with 53 random bits.
+    /// An independent stream for sub-task `index` (a parallel chain), seeded from this one.
+    pub fn child(&mut self, index: u64) -> Stream {
+        let seed = self.inner.next_u64();
+        Stream::new(seed, Purpose::Sampler, index)
+    }
+
     pub fn uniform(&mut self) -> f64 {
         (self.inner.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }

@@ -10,7 +10,10 @@
 //!   −C0/(n−1) term of its start-up covariance; drivepref uses the plain empirical covariance;
 //! - the unit-ball constraint by rejection (log-density −∞ outside);
 //! - extension: log β and log δ join the state when the answer model learns them;
-//! - keep every `thin`-th state after `burn_in` until `samples` are kept.
+//! - keep every `thin`-th state after `burn_in` until `samples` are kept;
+//! - extension: with `chains` > 1, that many independent chains (each its own burn-in, its own
+//!   stream drawn from the caller's) share the samples and run in parallel; their kept states are
+//!   concatenated in chain order, so the result does not depend on the threads.
 
 use super::{Posterior, Samples, W_DIM, Weights};
 use crate::rng::Stream;
@@ -29,6 +32,8 @@ pub struct SamplerConfig {
     pub adapt_interval: usize,
     /// σ0 of the initial proposal N(0, σ0²·I).
     pub initial_sd: f64,
+    /// Independent chains sharing the samples, run in parallel (1: the original's one chain).
+    pub chains: usize,
 }
 
 impl Default for SamplerConfig {
@@ -40,6 +45,7 @@ impl Default for SamplerConfig {
             thin: 10,
             adapt_interval: 200,
             initial_sd: 0.1,
+            chains: 1,
         }
     }
 }
@@ -83,6 +89,39 @@ impl AdaptiveMetropolis {
     /// Draw `config.samples` samples of `posterior` from a fresh chain. The state is w, plus
     /// log β and log δ when the answer model learns them (their samples go to `Samples::params`).
     pub fn sample(&self, posterior: &Posterior, rng: &mut Stream) -> Samples {
+        let chains = self.config.chains.clamp(1, self.config.samples.max(1));
+        if chains == 1 {
+            return self.sample_chain(posterior, rng);
+        }
+        use rayon::prelude::*;
+        let per = self.config.samples.div_ceil(chains);
+        let one = AdaptiveMetropolis::new(SamplerConfig {
+            samples: per,
+            chains: 1,
+            ..self.config
+        });
+        let mut streams: Vec<Stream> = (0..chains).map(|k| rng.child(k as u64)).collect();
+        let parts: Vec<Samples> = streams
+            .par_iter_mut()
+            .map(|s| one.sample_chain(posterior, s))
+            .collect();
+        let acceptance = parts.iter().map(|p| p.acceptance).sum::<f64>() / chains as f64;
+        let mut all = Samples {
+            w: Vec::with_capacity(self.config.samples),
+            params: Vec::new(),
+            acceptance,
+        };
+        for p in parts {
+            all.w.extend(p.w);
+            all.params.extend(p.params);
+        }
+        all.w.truncate(self.config.samples);
+        all.params.truncate(self.config.samples);
+        all
+    }
+
+    /// One chain (see [`AdaptiveMetropolis::sample`]).
+    fn sample_chain(&self, posterior: &Posterior, rng: &mut Stream) -> Samples {
         let m = posterior.model;
         let learned = usize::from(m.beta.is_learned()) + usize::from(m.delta.is_learned());
         match posterior.dim() + learned {
@@ -252,6 +291,39 @@ mod tests {
             assert!(m[1..].iter().all(|x| x.abs() < 0.03), "{m:?}");
             assert!(s.w.iter().filter(|w| w[0] < 0.0).count() < s.len() / 100);
         }
+    }
+
+    #[test]
+    fn parallel_chains_share_the_samples_and_sample_the_same_posterior() {
+        // The half ball of `half_ball_mean`, under a sign prior on w2 ≥ 0 as well: the quarter
+        // ball w1 > 0, w2 ≥ 0, 10 dimensions; three chains must agree with one, and with
+        // themselves run again.
+        let mut signs = [0i8; W_DIM];
+        signs[1] = 1;
+        let mut p = Posterior::prior(UpdateRule::Logistic, 10).with_signs(signs);
+        let mut psi = [0.0; W_DIM];
+        psi[0] = 1000.0;
+        p.add(Comparison {
+            psi,
+            answer: Answer::A,
+        });
+        let sample = |chains: usize| {
+            let cfg = SamplerConfig {
+                samples: 9_000,
+                chains,
+                ..SamplerConfig::default()
+            };
+            AdaptiveMetropolis::new(cfg).sample(&p, &mut Stream::new(3, Purpose::Sampler, 0))
+        };
+        let (one, three) = (sample(1), sample(3));
+        assert_eq!(three.len(), 9_000);
+        assert_eq!(three, sample(3), "the threads do not change the result");
+        assert!(three.w.iter().all(|w| w[1] >= 0.0 && norm(w) < 1.0));
+        let (m1, m3) = (one.mean(), three.mean());
+        for i in 0..10 {
+            assert!((m1[i] - m3[i]).abs() < 0.03, "{i}: {m1:?} {m3:?}");
+        }
+        assert!(m3[1] > 0.1 && m3[2].abs() < 0.03, "{m3:?}");
     }
 
     #[test]

@@ -17,6 +17,8 @@ pub const BURN_IN: Range = Range::closed(0.0, 1_000_000.0);
 pub const THIN: Range = Range::closed(1.0, 1_000.0);
 pub const ADAPT_INTERVAL: Range = Range::closed(1.0, 1_000_000.0);
 pub const INITIAL_SD: Range = Range::above(0.0, 10.0);
+/// Independent chains per query, run in parallel (1: the original's single chain).
+pub const CHAINS: Range = Range::closed(1.0, 64.0);
 /// burn_in + samples × thin per query (the paper's 21,000).
 pub const MAX_SAMPLER_STEPS: f64 = 10_000_000.0;
 
@@ -37,13 +39,16 @@ pub struct PosteriorSection {
     pub thin: usize,
     pub adapt_interval: usize,
     pub initial_sd: f64,
+    /// Independent chains per query, run in parallel; the samples are split between them. A
+    /// journal of format ≤ 4 (no key) ran 1.
+    pub chains: usize,
 }
 
 impl Default for PosteriorSection {
     /// drivepref's defaults, the best combination measured (docs/results.md, "Asking fewer
     /// questions"): the logistic model (eq. 8) with β = 70, ties with δ = 1, a 5 % lapse
     /// (re-measured in the road world), and a shorter chain (M = 1000, thin 5, burn-in 500),
-    /// which information gain needs no more than.
+    /// which information gain needs no more than, split over two chains on the two cores.
     fn default() -> Self {
         PosteriorSection {
             update: UpdateRule::Logistic.name().into(),
@@ -57,6 +62,7 @@ impl Default for PosteriorSection {
             samples: 1000,
             burn_in: 500,
             thin: 5,
+            chains: 2,
             ..PosteriorSection::paper()
         }
     }
@@ -87,6 +93,7 @@ impl PosteriorSection {
             thin: s.thin,
             adapt_interval: s.adapt_interval,
             initial_sd: s.initial_sd,
+            chains: s.chains,
         }
     }
 
@@ -158,6 +165,7 @@ impl PosteriorSection {
         within("thin", self.thin as f64, THIN)?;
         within("adapt_interval", self.adapt_interval as f64, ADAPT_INTERVAL)?;
         within("initial_sd", self.initial_sd, INITIAL_SD)?;
+        within("chains", self.chains as f64, CHAINS)?;
         let steps = self.burn_in as f64 + self.samples as f64 * self.thin as f64;
         if steps > MAX_SAMPLER_STEPS {
             return Err(SettingError::new(
@@ -173,6 +181,7 @@ impl PosteriorSection {
             thin: self.thin,
             adapt_interval: self.adapt_interval,
             initial_sd: self.initial_sd,
+            chains: self.chains,
         })
     }
 }
