@@ -169,8 +169,8 @@ criterion_group! {
 criterion_main!(engine);
 
 /// The TUI's path from an answer key to the next query on screen: the worker's handler for
-/// `Request::Answer` (record, update, resample, generate, record), after 10 answers, for the
-/// default method (active synthesis) and `plausible` (its library already planned).
+/// `Request::Answer` (record, update, resample, generate, record), after 10 answers, for active
+/// synthesis and the default method, `plausible` (its library already planned).
 fn tui_latency(c: &mut Criterion) {
     use drivepref::query::Method;
     use drivepref::reward::Answer;
@@ -207,7 +207,7 @@ fn tui_latency(c: &mut Criterion) {
         );
         let history: Vec<_> = e.history().map(|(q, a)| (q.clone(), a)).collect();
         let name = match method {
-            Method::Active => "tui/answer key to next query (after 10 answers)".to_string(),
+            Method::Active => "tui/active/answer key to next query (after 10 answers)".to_string(),
             m => format!(
                 "tui/{}/answer key to next query (after 10 answers)",
                 m.name()
