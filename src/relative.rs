@@ -72,13 +72,7 @@ fn prior_means(
     use rayon::prelude::*;
     let mut rng = crate::rng::Stream::new(0, crate::rng::Purpose::Planner, 7);
     let draws: Vec<Weights> = (0..PRIOR_DRAWS)
-        .map(|_| {
-            crate::reward::prior_direction_signed(
-                world.feature_count(),
-                &world.model.weight_signs(),
-                &mut rng,
-            )
-        })
+        .map(|_| crate::reward::prior_direction_of(world, &mut rng))
         .collect();
     scenarios
         .par_iter()
@@ -293,11 +287,7 @@ mod tests {
         let mut rng = crate::rng::Stream::new(5, crate::rng::Purpose::Run, 0);
         let guesses: Vec<f64> = (0..8)
             .filter_map(|_| {
-                let g = crate::reward::prior_direction_signed(
-                    world.feature_count(),
-                    &world.model.weight_signs(),
-                    &mut rng,
-                );
+                let g = crate::reward::prior_direction_of(&world, &mut rng);
                 reference.score(&g).prior_mean
             })
             .collect();

@@ -118,18 +118,9 @@ fn a_scenario_with_an_absurd_speed_is_refused() {
 /// A 4-answer oracle journal with a Likert phase (all event kinds but undo), and one with an
 /// undo.
 fn journals(dir: &std::path::Path) -> (String, String) {
-    let j = dir.join("j.jsonl").display().to_string();
-    let out = run(&[
-        "oracle",
-        "--queries",
-        "4",
-        "--likert",
-        "--teacher",
-        "persona:cautious",
-        "--session",
-        &j,
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let path = dir.join("j.jsonl");
+    likert_oracle_journal(&path, &[]);
+    let j = path.display().to_string();
     let verify = run(&["replay", "--verify", &j]);
     assert!(verify.status.success(), "{}", stdout(&verify));
     // An undo: a run session's events written by hand from this one (answer 4 undone).
@@ -364,20 +355,8 @@ fn torn_lines_and_an_unterminated_header_lose_nothing() {
 fn older_journals_read_and_recorded_scenarios_are_checked() {
     let dir = temp_dir("hostile-format2");
     // The road world of format 2 is today's `road-6`: a journal of it, rewritten as format 2.
-    let j = dir.join("j.jsonl").display().to_string();
-    let out = run(&[
-        "oracle",
-        "--queries",
-        "4",
-        "--likert",
-        "--teacher",
-        "persona:cautious",
-        "--preset",
-        "road-6",
-        "--session",
-        &j,
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let j = dir.join("j.jsonl");
+    likert_oracle_journal(&j, &["--preset", "road-6"]);
     let text = std::fs::read_to_string(&j).expect("journal");
     let old: Vec<String> = text
         .lines()
@@ -387,8 +366,7 @@ fn older_journals_read_and_recorded_scenarios_are_checked() {
                 o.remove("item");
                 o.remove("scenarios");
                 if o.get("type").and_then(|t| t.as_str()) == Some("header") {
-                    o.insert("format".into(), 2.into());
-                    o["config"]["world"]["model"] = "road".into();
+                    as_format_2(o);
                 }
             }
             v.to_string()

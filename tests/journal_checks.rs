@@ -23,36 +23,15 @@ fn likert_journal(dir: &Path) -> String {
 }
 
 /// The same in `road-6`, the road world of journal formats 2–4: what an older journal's `road`
-/// is, so that it can be rewritten as one ([`as_format_2`]).
+/// is, so that it can be rewritten as one (`common::as_format_2`).
 fn old_likert_journal(dir: &Path) -> String {
     likert_journal_with(dir, &["--preset", "road-6"])
 }
 
 fn likert_journal_with(dir: &Path, extra: &[&str]) -> String {
-    let j = dir.join("base.jsonl").display().to_string();
-    let mut args = vec![
-        "oracle",
-        "--queries",
-        "4",
-        "--likert",
-        "--teacher",
-        "persona:cautious",
-        "--session",
-        &j,
-    ];
-    args.extend_from_slice(extra);
-    let out = run(&args);
-    assert!(out.status.success(), "{}", stderr(&out));
-    j
-}
-
-/// A format-2 header: the format, and the world as such a journal names it (`road`, read as
-/// `road-6`).
-fn as_format_2(o: &mut serde_json::Map<String, serde_json::Value>) {
-    o.insert("format".into(), 2.into());
-    if o["config"]["world"]["model"] == "road-6" {
-        o["config"]["world"]["model"] = "road".into();
-    }
+    let j = dir.join("base.jsonl");
+    likert_oracle_journal(&j, extra);
+    j.display().to_string()
 }
 
 fn lines_of(path: &str) -> Vec<String> {

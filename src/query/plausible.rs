@@ -178,13 +178,7 @@ fn build_library(ctx: &Context<'_>, cfg: &SynthesisConfig, seed: u64) -> Vec<Ent
                 other_controls: v.other_controls(),
             };
             let rewards = (0..PRIOR_REWARDS)
-                .map(|_| {
-                    crate::reward::prior_direction_signed(
-                        ctx.world.feature_count(),
-                        &ctx.world.model.weight_signs(),
-                        &mut rng,
-                    )
-                })
+                .map(|_| crate::reward::prior_direction_of(ctx.world, &mut rng))
                 .collect();
             (scenario, rewards)
         })

@@ -69,15 +69,15 @@ pub fn allowed_by(signs: &[i8; W_DIM], w: &Weights) -> bool {
         .all(|(&s, &x)| s == 0 || f64::from(s) * x >= 0.0)
 }
 
-/// A reward direction drawn from a prior with required signs: [`prior_direction`] with each
-/// entry of the wrong sign flipped (uniform on the part of the sphere the signs allow; the same
-/// draws as [`prior_direction`] when no sign is required).
-pub fn prior_direction_signed(
-    dim: usize,
-    signs: &[i8; W_DIM],
-    rng: &mut crate::rng::Stream,
-) -> Weights {
-    fold_signs(&prior_direction(dim, rng), signs)
+/// A reward direction drawn from `world`'s prior: [`prior_direction`] in its feature count, each
+/// entry of a sign its [`crate::world::WorldModel::weight_signs`] forbid flipped (uniform on the
+/// part of the sphere the signs allow; the same draws as [`prior_direction`] where none are
+/// required).
+pub fn prior_direction_of(world: &crate::world::World, rng: &mut crate::rng::Stream) -> Weights {
+    fold_signs(
+        &prior_direction(world.feature_count(), rng),
+        &world.model.weight_signs(),
+    )
 }
 
 /// `w` with each entry of a sign `signs` forbids flipped (a draw from a symmetric distribution

@@ -130,8 +130,7 @@ pub fn closest_approach<T: Scalar>(
     o0: &State<T>,
     o1: &State<T>,
 ) -> T {
-    let p = closest_point(h0, h1, o0, o1);
-    p.a * p.a + p.c * p.c
+    closest_point(h0, h1, o0, o1).q()
 }
 
 /// The point of a step's closest approach in the other car's frame, scaled by the distances at
@@ -146,6 +145,11 @@ pub struct Approach<T> {
 }
 
 impl<T: Scalar> Approach<T> {
+    /// q = a² + c² (1: the footprints touch).
+    pub fn q(&self) -> T {
+        self.a * self.a + self.c * self.c
+    }
+
     /// The gap g between the footprints at this point (road units; 0 when they touch): the box
     /// distance with a smooth ramp (the road world's feature 10).
     pub fn gap(&self) -> T {
@@ -252,7 +256,7 @@ pub fn trajectory_features<T: Scalar>(
     }
     let approach: [Approach<T>; HORIZON] =
         std::array::from_fn(|t| closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1]));
-    let q = approach.map(|p| p.a * p.a + p.c * p.c);
+    let q = approach.map(|p| p.q());
     let collision = (soft_min(&q, COLLISION_SOFTMIN) * -0.5).exp();
     let gaps = approach.map(|p| p.gap());
     let gap = (soft_min(&gaps, GAP_SOFTMIN) * (1.0 / (GAP_UNIT * CAR_LENGTH))).tanh();

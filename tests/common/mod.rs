@@ -17,6 +17,34 @@ pub fn run(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// A 4-answer oracle journal at `path` with a whole Likert phase rated by `persona:cautious`
+/// (30 ratings, then `end`), with `extra` flags.
+pub fn likert_oracle_journal(path: &std::path::Path, extra: &[&str]) {
+    let p = path.display().to_string();
+    let mut args = vec![
+        "oracle",
+        "--queries",
+        "4",
+        "--likert",
+        "--teacher",
+        "persona:cautious",
+        "--session",
+        &p,
+    ];
+    args.extend_from_slice(extra);
+    let out = run(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
+/// Rewrite a header as journal format 2 wrote it: the format, and the world as such a journal
+/// names it (`road`, read as `road-6`; make the journal with `--preset road-6`).
+pub fn as_format_2(o: &mut serde_json::Map<String, serde_json::Value>) {
+    o.insert("format".into(), 2.into());
+    if o["config"]["world"]["model"] == "road-6" {
+        o["config"]["world"]["model"] = "road".into();
+    }
+}
+
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
