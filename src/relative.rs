@@ -125,9 +125,12 @@ impl RelativeReference {
         w_true: &Weights,
         settings: &optim::Settings,
     ) -> Self {
+        use rayon::prelude::*;
         let minus = w_true.map(|x| -x);
+        // In parallel over the scenarios: each plan is deterministic, so the ends do not depend
+        // on the threads.
         let ends = scenarios
-            .iter()
+            .par_iter()
             .map(|sc| {
                 let s = &sc.scenario;
                 let best = plan_robust(world, bounds, s, w_true, None, settings);
@@ -152,9 +155,11 @@ impl RelativeReference {
 
     /// r of the trajectories planned for `estimate`, where it is defined ([`RelativeReward`]).
     pub fn score(&self, estimate: &Weights) -> RelativeReward {
+        use rayon::prelude::*;
+        // One robust plan per scenario, in parallel (deterministic: the same on any threads).
         let plans: Vec<[Control<f64>; HORIZON]> = self
             .scenarios
-            .iter()
+            .par_iter()
             .map(|sc| {
                 plan_robust(
                     &self.world,

@@ -231,8 +231,10 @@ impl QueryGenerator for PlausibleDrives {
         let coarse = every(ctx.samples, COARSE_STEP);
         let samples = &ctx.samples.w;
         // Every posterior sample votes for its best drive in every scenario.
+        // (In parallel over the scenarios here and below: the results are collected in order,
+        // so a query does not depend on the threads.)
         let votes: Vec<Vec<usize>> = library
-            .iter()
+            .par_iter()
             .map(|entry| {
                 let mut votes = vec![0usize; entry.drives.len()];
                 for w in samples {
@@ -273,42 +275,49 @@ impl QueryGenerator for PlausibleDrives {
             acquisition: ctx.acquisition,
             answers: ctx.answers,
         };
-        let mut screened: Vec<Pick> = Vec::new();
         let paper = !ctx.world.has_limits();
-        for (s, entry) in library.iter().enumerate() {
-            let votes = &votes[s];
-            let other = entry.scenario.other_trajectory(ctx.world);
-            let mut order: Vec<usize> = (0..entry.drives.len()).filter(|&i| votes[i] > 0).collect();
-            order.sort_by_key(|&i| std::cmp::Reverse(votes[i]));
-            let mut candidates: Vec<&Drive> = order
-                .iter()
-                .take(SHORTLIST)
-                .map(|&i| &entry.drives[i])
-                .collect();
-            candidates.extend(refined.iter().filter(|(rs, _)| *rs == s).map(|(_, d)| d));
-            for (i, x) in candidates.iter().enumerate() {
-                for y in &candidates[i + 1..] {
-                    let psi = clip_to_unit_ball(std::array::from_fn(|k| x.phi[k] - y.phi[k]));
-                    // `limits::is_answerable` on the states at hand (A and B apart somewhere,
-                    // not both touching at once); the paper's world asks only that they differ.
-                    let answerable = if paper {
-                        x.human.max_distance(&y.human) >= SAME_DRIVE
-                    } else {
-                        answerable_states(&other.states, &x.human.states, &y.human.states)
-                    };
-                    if (x.bad && y.bad) || norm(&psi) < super::DEGENERATE_PSI || !answerable {
-                        continue;
+        let mut screened: Vec<Pick> = library
+            .par_iter()
+            .enumerate()
+            .flat_map_iter(|(s, entry)| {
+                let votes = &votes[s];
+                let other = entry.scenario.other_trajectory(ctx.world);
+                let mut order: Vec<usize> =
+                    (0..entry.drives.len()).filter(|&i| votes[i] > 0).collect();
+                order.sort_by_key(|&i| std::cmp::Reverse(votes[i]));
+                let mut candidates: Vec<&Drive> = order
+                    .iter()
+                    .take(SHORTLIST)
+                    .map(|&i| &entry.drives[i])
+                    .collect();
+                candidates.extend(refined.iter().filter(|(rs, _)| *rs == s).map(|(_, d)| d));
+                let mut picks: Vec<Pick> = Vec::new();
+                for (i, x) in candidates.iter().enumerate() {
+                    for y in &candidates[i + 1..] {
+                        let psi = clip_to_unit_ball(std::array::from_fn(|k| x.phi[k] - y.phi[k]));
+                        // `limits::is_answerable` on the states at hand (A and B apart somewhere,
+                        // not both touching at once); the paper's world asks only that they
+                        // differ.
+                        let answerable = if paper {
+                            x.human.max_distance(&y.human) >= SAME_DRIVE
+                        } else {
+                            answerable_states(&other.states, &x.human.states, &y.human.states)
+                        };
+                        if (x.bad && y.bad) || norm(&psi) < super::DEGENERATE_PSI || !answerable {
+                            continue;
+                        }
+                        picks.push(Pick {
+                            scenario: entry.scenario.clone(),
+                            a: x.controls,
+                            b: y.controls,
+                            psi,
+                            value: screen.score(&psi).0,
+                        });
                     }
-                    screened.push(Pick {
-                        scenario: entry.scenario.clone(),
-                        a: x.controls,
-                        b: y.controls,
-                        psi,
-                        value: screen.score(&psi).0,
-                    });
                 }
-            }
-        }
+                picks
+            })
+            .collect();
         screened.sort_by(|x, y| y.value.total_cmp(&x.value));
         screened.truncate(RESCORED);
         let best = screened
