@@ -43,7 +43,8 @@ pub struct TeacherArgs {
     #[arg(long, value_name = "SECS")]
     pub teacher_timeout: Option<f64>,
     /// True weights, one per feature of the world, comma-separated (road: road boundary, lanes,
-    /// speed, heading, collision, speed deviation; paper: the first five), normalised; or a
+    /// speed, heading, collision, speed deviation, left lane, right lane, roughness, gap;
+    /// road-6: the first six; paper: the first five), normalised; or a
     /// file written by `drivepref export` (default: config oracle.w_true, else the world's).
     #[arg(long, value_name = "W", allow_hyphen_values = true)]
     pub w_true: Option<String>,

@@ -22,8 +22,9 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct OracleArgs {
-    /// Query generator: active (also called synthesis), plausible, non-active or
-    /// non-synthesis (default: active, config oracle.method).
+    /// Query generator: plausible, active (also called synthesis), non-active or
+    /// non-synthesis (default: the preset's, else config oracle.method, which ships as
+    /// plausible; `--preset paper` and `road-6` use active).
     #[arg(long, value_name = "METHOD")]
     method: Option<String>,
     /// Simulated user: ideal, flip:P, boltzmann:B[:T], persona:NAME[:NOISE] (`drivepref
