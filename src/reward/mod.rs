@@ -10,6 +10,7 @@
 pub mod alignment;
 pub mod answer_model;
 pub mod likelihood;
+pub mod mixing;
 pub mod posterior;
 pub mod sampler;
 pub mod samples;
