@@ -14,10 +14,12 @@
 
 use super::Samples;
 
-/// Effective sample size of one chain's draws (0 for fewer than 4 draws or no variation).
+/// Effective sample size of one chain's draws (0 for fewer than 4 draws or a chain that never
+/// moves).
 pub fn effective_sample_size(chain: &[f64]) -> f64 {
     let n = chain.len();
-    if n < 4 {
+    // A chain that never moves (its mean would not be exact, nor its variance 0).
+    if n < 4 || chain.iter().all(|&x| x == chain[0]) {
         return 0.0;
     }
     let mean = chain.iter().sum::<f64>() / n as f64;
