@@ -2,11 +2,15 @@
 //! (ten features) with its default w_true, over seeds 1..10: the ideal teacher gets mean m ≥ 0.88,
 //! mean relative reward ≥ 0.95 and mean r_prior ≥ 0.9 with no seed below 0.7 after 20 answers,
 //! and no (seed, scenario) below 0.8 after 50; with 10 % of answers flipped, mean m ≥ 0.9 and the
-//! same relative rewards after 50. The paper preset is far slower.
+//! same relative rewards after 50. The paper preset is far slower. Each claim is one `experiment`
+//! run (seeds 1..10 in parallel; its run r is `oracle --seed r`).
 
 mod common;
 use common::*;
 
+/// Per setting, the figures of runs 1–10 (seeds 1–10) after `answers` answers, read from the
+/// `m.csv` of one `experiment` run (its runs are `oracle --seed 1` … `--seed 10`, in parallel,
+/// against one relative-reward reference per arm).
 struct Seeds {
     m: Vec<f64>,
     rel: Vec<f64>,
@@ -14,23 +18,70 @@ struct Seeds {
     rel_prior: Vec<f64>,
 }
 
-fn over_seeds(extra: &[&str], queries: usize) -> Seeds {
+/// `experiment --runs 10 --queries N --checkpoints C` with `extra`; the rows of its `m.csv`.
+fn experiment(name: &str, extra: &[&str], queries: usize, checkpoints: &str) -> Vec<Row> {
+    let dir = temp_dir(name);
+    let out = dir.join("out");
     let q = queries.to_string();
+    let mut args = vec![
+        "experiment",
+        "--runs",
+        "10",
+        "--queries",
+        &q,
+        "--checkpoints",
+        checkpoints,
+        "--out",
+        out.to_str().expect("utf-8"),
+    ];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let text = std::fs::read_to_string(out.join("m.csv")).expect("m.csv");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    let (setting, seed, query) = (col("setting"), col("seed"), col("query"));
+    let figures = ["m", "rel", "rel_min", "rel_prior"].map(col);
+    lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let num = |i: usize| f[i].parse::<f64>().unwrap_or(f64::NAN);
+            Row {
+                setting: f[setting].to_string(),
+                seed: f[seed].parse().expect("seed"),
+                query: f[query].parse().expect("query"),
+                figures: figures.map(num),
+            }
+        })
+        .collect()
+}
+
+/// One row of `m.csv`: m, rel, rel_min, rel_prior (NaN where not measured).
+struct Row {
+    setting: String,
+    seed: u64,
+    query: usize,
+    figures: [f64; 4],
+}
+
+/// The figures of `setting` after `answers` answers, seeds 1–10 in order.
+fn over_seeds(rows: &[Row], setting: &str, answers: usize) -> Seeds {
     let mut s = Seeds {
         m: Vec::new(),
         rel: Vec::new(),
         rel_min: Vec::new(),
         rel_prior: Vec::new(),
     };
-    for seed in 1..=10 {
-        let seed = seed.to_string();
-        let mut args = vec!["oracle", "--queries", &q, "--seed", &seed];
-        args.extend_from_slice(extra);
-        let f = final_fields(&args);
-        s.m.push(f["m"]);
-        s.rel.push(f["rel"]);
-        s.rel_min.push(f["rel_min"]);
-        s.rel_prior.push(f["rel_prior"]);
+    for seed in 1..=10u64 {
+        let r = rows
+            .iter()
+            .find(|r| r.setting == setting && r.seed == seed && r.query == answers)
+            .expect("a row per seed");
+        s.m.push(r.figures[0]);
+        s.rel.push(r.figures[1]);
+        s.rel_min.push(r.figures[2]);
+        s.rel_prior.push(r.figures[3]);
     }
     s
 }
@@ -45,7 +96,13 @@ fn lowest(v: &[f64]) -> f64 {
 
 #[test]
 fn twenty_answers_are_enough_for_a_consistent_person() {
-    let s = over_seeds(&[], 20);
+    let rows = experiment(
+        "fewer-ideal",
+        &["--presets", "default", "--methods", "plausible"],
+        50,
+        "20,50",
+    );
+    let s = over_seeds(&rows, "default", 20);
     assert!(mean(&s.m) >= 0.88, "ideal, 20 answers: m {:?}", s.m);
     assert!(mean(&s.rel) >= 0.95, "ideal, 20 answers: rel {:?}", s.rel);
     assert!(
@@ -53,13 +110,19 @@ fn twenty_answers_are_enough_for_a_consistent_person() {
         "ideal, 20 answers: rel_prior {:?}",
         s.rel_prior
     );
-    let s = over_seeds(&[], 50);
+    let s = over_seeds(&rows, "default", 50);
     assert!(
         lowest(&s.rel_min) >= 0.8,
         "ideal, 50 answers: rel_min {:?}",
         s.rel_min
     );
-    let paper = over_seeds(&["--preset", "paper"], 20);
+    let paper = experiment(
+        "fewer-paper",
+        &["--presets", "paper", "--methods", "active"],
+        20,
+        "20",
+    );
+    let paper = over_seeds(&paper, "paper", 20);
     assert!(
         mean(&paper.m) < 0.5,
         "the paper's method is far slower: {:?}",
@@ -69,7 +132,20 @@ fn twenty_answers_are_enough_for_a_consistent_person() {
 
 #[test]
 fn ten_percent_flipped_answers_do_not_derail_it() {
-    let s = over_seeds(&["--teacher", "flip:0.1"], 50);
+    let rows = experiment(
+        "fewer-flip",
+        &[
+            "--presets",
+            "default",
+            "--methods",
+            "plausible",
+            "--teacher",
+            "flip:0.1",
+        ],
+        50,
+        "50",
+    );
+    let s = over_seeds(&rows, "default", 50);
     assert!(mean(&s.m) >= 0.9, "flip:0.1, 50 answers: m {:?}", s.m);
     assert!(
         mean(&s.rel) >= 0.95,

@@ -7,13 +7,16 @@ use common::*;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// An interrupted session: `oracle --queries 30` killed after its first answers.
+/// An interrupted session: `oracle --preset paper --queries 30` killed after its first answers
+/// (the lock is the journal's, whatever the world; the resume that holds it still has 28
+/// queries and the relative reward's reference to go, over 0.5 s, before the second starts at
+/// 150 ms).
 fn interrupted(path: &std::path::Path) {
     let mut child = Command::new(bin())
         .args([
             "oracle",
-            "--method",
-            "synthesis",
+            "--preset",
+            "paper",
             "--queries",
             "30",
             "--session",

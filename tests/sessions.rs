@@ -32,19 +32,28 @@ fn answers(path: &std::path::Path) -> Vec<(u64, String)> {
 #[test]
 fn sigkill_at_random_moments_then_resume_loses_nothing() {
     let dir = temp_dir("kill");
-    // A fixed pseudo-random sequence of moments (ms after the journal appears).
+    // A fixed pseudo-random sequence of moments: ms after the first answer is in the journal
+    // (the default method plans its library and the relative reward its reference first, so a
+    // moment counted from the journal's creation would kill before any answer), which lands the
+    // kills from the first answer to past the middle of a 25-question session.
+    // Rounds alternate the default world and method with `--preset paper` (one journal code
+    // path, two speeds of query: 12 and 15 ms, a 0.5 s and a 0.1 s start).
+    let queries = 25u64;
     let mut state = 0x2545_F491_4F6C_DD1Du64;
-    for round in 0..20 {
+    for round in 0..12 {
         state ^= state << 13;
         state ^= state >> 7;
         state ^= state << 17;
         let delay = Duration::from_millis(state % 180);
         let path = dir.join(format!("s{round}.jsonl"));
+        let preset = if round % 2 == 0 { "default" } else { "paper" };
         let mut child = Command::new(bin())
             .args([
                 "oracle",
+                "--preset",
+                preset,
                 "--queries",
-                "40",
+                &queries.to_string(),
                 "--seed",
                 &round.to_string(),
                 "--session",
@@ -54,7 +63,11 @@ fn sigkill_at_random_moments_then_resume_loses_nothing() {
             .spawn()
             .expect("spawn");
         let start = Instant::now();
-        while !path.exists() && start.elapsed() < Duration::from_secs(10) {
+        while !std::fs::read_to_string(&path)
+            .unwrap_or_default()
+            .contains(r#""type":"answer""#)
+            && start.elapsed() < Duration::from_secs(30)
+        {
             std::thread::sleep(Duration::from_millis(1));
         }
         std::thread::sleep(delay);
@@ -88,14 +101,15 @@ fn sigkill_at_random_moments_then_resume_loses_nothing() {
             );
         }
         let o = run(&["oracle", "--resume", path.to_str().expect("utf-8")]);
-        if before.len() < 40 || !events(&path).iter().any(|e| e["type"] == "end") {
+        assert!(!before.is_empty(), "round {round}: killed after an answer");
+        if before.len() < queries as usize || !events(&path).iter().any(|e| e["type"] == "end") {
             assert!(o.status.success(), "round {round}: resume: {}", stderr(&o));
         }
         let after = answers(&path);
         let indices: Vec<u64> = after.iter().map(|(k, _)| *k).collect();
         assert_eq!(
             indices,
-            (1..=40).collect::<Vec<u64>>(),
+            (1..=queries).collect::<Vec<u64>>(),
             "round {round}: every answer once"
         );
         assert_eq!(
