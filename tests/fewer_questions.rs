@@ -19,54 +19,22 @@ struct Seeds {
 }
 
 /// `experiment --runs 10 --queries N --checkpoints C` with `extra`; the rows of its `m.csv`.
-fn experiment(name: &str, extra: &[&str], queries: usize, checkpoints: &str) -> Vec<Row> {
-    let dir = temp_dir(name);
-    let out = dir.join("out");
+fn experiment(name: &str, extra: &[&str], queries: usize, checkpoints: &str) -> Vec<MRow> {
     let q = queries.to_string();
     let mut args = vec![
-        "experiment",
         "--runs",
         "10",
         "--queries",
         &q,
         "--checkpoints",
         checkpoints,
-        "--out",
-        out.to_str().expect("utf-8"),
     ];
     args.extend_from_slice(extra);
-    let o = run(&args);
-    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
-    let text = std::fs::read_to_string(out.join("m.csv")).expect("m.csv");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
-    let (setting, seed, query) = (col("setting"), col("seed"), col("query"));
-    let figures = ["m", "rel", "rel_min", "rel_prior"].map(col);
-    lines
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            let num = |i: usize| f[i].parse::<f64>().unwrap_or(f64::NAN);
-            Row {
-                setting: f[setting].to_string(),
-                seed: f[seed].parse().expect("seed"),
-                query: f[query].parse().expect("query"),
-                figures: figures.map(num),
-            }
-        })
-        .collect()
-}
-
-/// One row of `m.csv`: m, rel, rel_min, rel_prior (NaN where not measured).
-struct Row {
-    setting: String,
-    seed: u64,
-    query: usize,
-    figures: [f64; 4],
+    experiment_rows(name, &args)
 }
 
 /// The figures of `setting` after `answers` answers, seeds 1–10 in order.
-fn over_seeds(rows: &[Row], setting: &str, answers: usize) -> Seeds {
+fn over_seeds(rows: &[MRow], setting: &str, answers: usize) -> Seeds {
     let mut s = Seeds {
         m: Vec::new(),
         rel: Vec::new(),
@@ -78,10 +46,10 @@ fn over_seeds(rows: &[Row], setting: &str, answers: usize) -> Seeds {
             .iter()
             .find(|r| r.setting == setting && r.seed == seed && r.query == answers)
             .expect("a row per seed");
-        s.m.push(r.figures[0]);
-        s.rel.push(r.figures[1]);
-        s.rel_min.push(r.figures[2]);
-        s.rel_prior.push(r.figures[3]);
+        s.m.push(r.m);
+        s.rel.push(r.rel);
+        s.rel_min.push(r.rel_min);
+        s.rel_prior.push(r.rel_prior);
     }
     s
 }

@@ -1,27 +1,41 @@
-//! The paper's simulation result (Sec. VI, H1), reproduced through the real binary:
+//! The paper's simulation result (Sec. VI, H1), reproduced through the real binary (one
+//! `experiment`):
 //! for seeds 1..5, active synthesis reaches a mean m ≥ 0.85 after 200 answers (the original
 //! code: 0.856) and the non-active baseline stays at least 0.10 lower (the original: 0.697).
 
 mod common;
 use common::*;
 
-fn final_m_of(method: &str, seed: u64) -> f64 {
-    final_m(&[
-        "oracle",
-        "--preset",
-        "paper",
-        "--method",
-        method,
-        "--seed",
-        &seed.to_string(),
-    ])
-}
-
 #[test]
 fn active_beats_non_active_as_in_the_paper() {
-    let seeds = 1..=5u64;
-    let active: Vec<f64> = seeds.clone().map(|s| final_m_of("active", s)).collect();
-    let non_active: Vec<f64> = seeds.map(|s| final_m_of("non-active", s)).collect();
+    // One experiment: runs 1–5 of each method are `oracle --preset paper --method M --seed r`,
+    // run in parallel.
+    let rows = experiment_rows(
+        "fidelity",
+        &[
+            "--presets",
+            "paper",
+            "--methods",
+            "active,non-active",
+            "--runs",
+            "5",
+            "--queries",
+            "200",
+            "--checkpoints",
+            "200",
+        ],
+    );
+    let after_200 = |method: &str| -> Vec<f64> {
+        (1..=5u64)
+            .map(|seed| {
+                rows.iter()
+                    .find(|r| r.method == method && r.seed == seed && r.query == 200)
+                    .map(|r| r.m)
+                    .expect("a row per seed")
+            })
+            .collect()
+    };
+    let (active, non_active) = (after_200("active"), after_200("non-active"));
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let (a, n) = (mean(&active), mean(&non_active));
     eprintln!("active {active:?} mean {a:.4}; non-active {non_active:?} mean {n:.4}");

@@ -114,6 +114,70 @@ pub fn final_fields(args: &[&str]) -> std::collections::HashMap<String, f64> {
         .collect()
 }
 
+/// One row of an experiment's `m.csv`: the figures after `query` answers of one run (NaN where
+/// not measured: the relative rewards outside the checkpoints).
+pub struct MRow {
+    pub method: String,
+    pub setting: String,
+    pub seed: u64,
+    pub query: usize,
+    pub m: f64,
+    pub rel: f64,
+    pub rel_min: f64,
+    pub rel_prior: f64,
+}
+
+/// `drivepref experiment` with `args` (`--out` is added, a fresh directory named after `name`);
+/// the rows of its `m.csv`.
+pub fn experiment_rows(name: &str, args: &[&str]) -> Vec<MRow> {
+    let out = temp_dir(name).join("out");
+    let mut all = vec![
+        "experiment",
+        "--quiet",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ];
+    all.extend_from_slice(args);
+    let o = run(&all);
+    assert!(o.status.success(), "{all:?}: {}{}", stdout(&o), stderr(&o));
+    let text = std::fs::read_to_string(out.join("m.csv")).expect("m.csv");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("m.csv has no column {name}"))
+    };
+    let [method, setting, seed, query, m, rel, rel_min, rel_prior] = [
+        "method",
+        "setting",
+        "seed",
+        "query",
+        "m",
+        "rel",
+        "rel_min",
+        "rel_prior",
+    ]
+    .map(col);
+    lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let num = |i: usize| f[i].parse::<f64>().unwrap_or(f64::NAN);
+            MRow {
+                method: f[method].to_string(),
+                setting: f[setting].to_string(),
+                seed: f[seed].parse().expect("seed"),
+                query: f[query].parse().expect("query"),
+                m: num(m),
+                rel: num(rel),
+                rel_min: num(rel_min),
+                rel_prior: num(rel_prior),
+            }
+        })
+        .collect()
+}
+
 /// Run with a deadline: (exit code, stderr); None if it did not finish within 10 s.
 pub fn run_within(args: &[&str]) -> Option<(Option<i32>, String)> {
     let mut child = Command::new(bin())
