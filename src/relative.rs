@@ -78,11 +78,13 @@ fn prior_means(
         .par_iter()
         .map(|sc| {
             let s = &sc.scenario;
-            let total: f64 = draws
+            // Planned in parallel, summed in order: a parallel float sum's rounding would
+            // depend on how the work was split.
+            let rewards: Vec<f64> = draws
                 .par_iter()
                 .map(|w| reward_of(world, s, w_true, &plan_quick(world, bounds, s, w, settings)))
-                .sum();
-            total / draws.len() as f64
+                .collect();
+            rewards.iter().sum::<f64>() / draws.len() as f64
         })
         .collect()
 }

@@ -46,6 +46,13 @@ fn over_seeds(rows: &[MRow], setting: &str, answers: usize) -> Seeds {
             .iter()
             .find(|r| r.setting == setting && r.seed == seed && r.query == answers)
             .expect("a row per seed");
+        // Every figure is measured at a checkpoint: NaN here would slip past `lowest`.
+        assert!(
+            [r.m, r.rel, r.rel_min, r.rel_prior]
+                .iter()
+                .all(|x| x.is_finite()),
+            "{setting} seed {seed} after {answers}: a figure not measured"
+        );
         s.m.push(r.m);
         s.rel.push(r.rel);
         s.rel_min.push(r.rel_min);

@@ -54,7 +54,8 @@ pub fn effective_sample_size(chain: &[f64]) -> f64 {
 
 /// Effective sample size of weight `i` over `chains` independent chains whose draws `samples`
 /// holds one after the other, as `AdaptiveMetropolis::sample` concatenates them (each chain
-/// ⌈M / chains⌉ draws, the last the rest).
+/// ⌈M / chains⌉ draws, the last the rest). Each chain is centred on its own mean, so chains
+/// that settle in different places are not caught here (a between-chain check, R̂, would).
 pub fn weight_ess(samples: &Samples, chains: usize, i: usize) -> f64 {
     let values: Vec<f64> = samples.w.iter().map(|w| w[i]).collect();
     let per = values.len().div_ceil(chains.max(1)).max(1);
