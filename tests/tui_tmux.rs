@@ -73,9 +73,12 @@ fn answer_undo_and_quit_in_a_real_terminal() {
     );
     let guard = start_80x24(&session, &cmd);
 
-    let s = wait_for(&session, "query 1 of 10");
+    // The question is drawn as soon as it is ready; the answer keys join the footer once the
+    // engine is idle (`App::footer_keys`), which may be a frame later.
+    wait_for(&session, "query 1 of 10");
+    let s = wait_for(&session, "a A better");
+    assert!(s.contains("query 1 of 10"), "{s}");
     assert!(s.contains("+ A ") && s.contains("+ B "), "{s}");
-    assert!(s.contains("a A better"), "footer: {s}");
     tmux(&["send-keys", "-t", &session, "a"]);
     wait_for(&session, "query 2 of 10");
     tmux(&["send-keys", "-t", &session, "b"]);
