@@ -140,7 +140,8 @@ fn keys_do_nothing_on_a_too_small_terminal() {
         journal.display()
     );
     let guard = start_80x24(&session, &cmd);
-    let before = wait_for(&session, "query 1 of 10");
+    // Whole frames: the footer's answer keys are its last row, drawn last.
+    let before = wait_for(&session, "a A better");
     tmux(&["resize-window", "-t", &session, "-x", "60", "-y", "20"]);
     wait_for(&session, "too small");
     for key in ["a", "b", "a"] {
@@ -148,7 +149,7 @@ fn keys_do_nothing_on_a_too_small_terminal() {
     }
     std::thread::sleep(Duration::from_millis(500));
     tmux(&["resize-window", "-t", &session, "-x", "80", "-y", "24"]);
-    let after = wait_for(&session, "query 1 of 10");
+    let after = wait_for(&session, "a A better");
     assert_eq!(after, before, "the same query, as it was");
     let text = std::fs::read_to_string(&journal).expect("journal");
     assert!(
@@ -230,7 +231,10 @@ fn a_session_killed_during_the_ratings_resumes_at_the_next_item() {
     let session2 = format!("drivepref-likert2-{}", std::process::id());
     let cmd = format!("NO_COLOR=1 {} resume {j}; sleep 30", bin().display());
     let guard = start_80x24(&session2, &cmd);
-    let resumed = wait_for(&session2, &format!("rating 3 of {n}"));
+    wait_for(&session2, &format!("rating 3 of {n}"));
+    // The whole frame: the footer, its last row, is drawn last.
+    let resumed = wait_for(&session2, "1-7 rate");
+    assert!(resumed.contains(&format!("rating 3 of {n}")), "{resumed}");
     assert!(resumed.contains("2 of"), "two ratings kept: {resumed}");
     for k in 3..=n {
         wait_for(&session2, &format!("rating {k} of {n}"));
