@@ -27,7 +27,7 @@ use drivepref::plan::plan_quick;
 use drivepref::reward::{Answer, Weights, dot};
 use drivepref::rng::{Purpose, Stream};
 use drivepref::world::geometry::touches_or_leaves;
-use drivepref::world::limits::{HUMAN_LIMIT, SAME_DRIVE};
+use drivepref::world::limits::{SAME_DRIVE, human_states_plausible};
 use drivepref::world::{Control, HORIZON, Scenario, Trajectory, World};
 
 /// Posterior samples whose drives join the query's A and B as candidates.
@@ -49,11 +49,7 @@ fn candidate(
     controls: &[Control<f64>; HORIZON],
 ) -> Option<Candidate> {
     let human = scenario.human_trajectory(world, controls);
-    let in_pane = human
-        .states
-        .iter()
-        .all(|s| s[0].abs() <= HUMAN_LIMIT && s[3] >= 0.0);
-    in_pane.then(|| Candidate {
+    human_states_plausible(world, &human.states).then(|| Candidate {
         bad: touches_or_leaves(&world.road, &human.states, &other.states),
         phi: world.features(&human.states, &other.states),
         human,

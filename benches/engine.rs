@@ -9,11 +9,14 @@ use drivepref::elicit::{Elicitation, EngineConfig};
 use drivepref::oracle;
 use drivepref::plan::{plan, plan_robust};
 use drivepref::query::{ActiveSynthesis, Context, QueryGenerator, random_vars};
-use drivepref::reward::{AdaptiveMetropolis, Posterior};
+use drivepref::reward::AdaptiveMetropolis;
 use drivepref::rng::{Purpose, Stream};
 use drivepref::teacher::{Teacher, Teaching, TeachingPlan};
 use drivepref::world::Scenario;
 use std::hint::black_box;
+
+mod common;
+use common::posterior_after;
 
 /// The settings benchmarked: drivepref's defaults and the paper's.
 fn presets() -> [(&'static str, EngineConfig); 2] {
@@ -21,34 +24,6 @@ fn presets() -> [(&'static str, EngineConfig); 2] {
         ("default", EngineConfig::default()),
         ("paper", EngineConfig::paper()),
     ]
-}
-
-/// A posterior holding `n` answers of the ideal teacher to active queries.
-fn posterior_after(cfg: &EngineConfig, n: usize) -> Posterior {
-    let mut e = Elicitation::new(cfg.clone());
-    let mut teacher = Teaching::start(
-        &Teacher::Ideal,
-        &cfg.world,
-        TeachingPlan {
-            queries: n,
-            likert: false,
-            timeout: std::time::Duration::from_secs(30),
-        },
-    )
-    .expect("in-process teacher");
-    let _ = oracle::run(
-        &mut e,
-        &mut teacher,
-        &mut drivepref::session::NullLog,
-        &drivepref::oracle::Run {
-            w_true: &default_w_true(cfg.world.model),
-            queries: n,
-            already_shown: None,
-            relative: None,
-        },
-        |_, _| std::ops::ControlFlow::Continue(()),
-    );
-    e.posterior().clone()
 }
 
 fn benches(c: &mut Criterion) {

@@ -6,13 +6,13 @@
 //! median over the weights, against the M samples kept. A `--bench`-style command:
 //! `cargo bench --bench mixing`.
 
-use drivepref::config::default_w_true;
-use drivepref::elicit::{Elicitation, EngineConfig};
-use drivepref::oracle;
+use drivepref::elicit::EngineConfig;
 use drivepref::reward::AdaptiveMetropolis;
 use drivepref::reward::mixing::weight_ess;
 use drivepref::rng::{Purpose, Stream};
-use drivepref::teacher::{Teacher, Teaching, TeachingPlan};
+
+mod common;
+use common::posterior_after;
 
 fn main() {
     println!(
@@ -24,37 +24,13 @@ fn main() {
     ] {
         let dim = cfg.world.feature_count();
         for answers in [0usize, 10, 20, 50, 200] {
-            let mut e = Elicitation::new(cfg.clone());
-            if answers > 0 {
-                let mut teacher = Teaching::start(
-                    &Teacher::Ideal,
-                    &cfg.world,
-                    TeachingPlan {
-                        queries: answers,
-                        likert: false,
-                        timeout: std::time::Duration::from_secs(30),
-                    },
-                )
-                .expect("in-process teacher");
-                let _ = oracle::run(
-                    &mut e,
-                    &mut teacher,
-                    &mut drivepref::session::NullLog,
-                    &oracle::Run {
-                        w_true: &default_w_true(cfg.world.model),
-                        queries: answers,
-                        already_shown: None,
-                        relative: None,
-                    },
-                    |_, _| std::ops::ControlFlow::Continue(()),
-                );
-            }
+            let posterior = posterior_after(&cfg, answers);
             let mut ess: Vec<f64> = Vec::new();
             let mut acceptance = 0.0;
             // Five draws of the same posterior, as five queries would make them.
             for k in 0..5u64 {
                 let samples = AdaptiveMetropolis::new(cfg.sampler)
-                    .sample(e.posterior(), &mut Stream::new(k + 1, Purpose::Sampler, 77));
+                    .sample(&posterior, &mut Stream::new(k + 1, Purpose::Sampler, 77));
                 acceptance += samples.acceptance / 5.0;
                 let per: Vec<f64> = (0..dim)
                     .map(|i| weight_ess(&samples, cfg.sampler.chains, i))

@@ -23,7 +23,7 @@ use crate::plan::plan_quick;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
 use crate::world::geometry::touches_or_leaves;
-use crate::world::limits::{HUMAN_LIMIT, SAME_DRIVE, answerable_states};
+use crate::world::limits::{SAME_DRIVE, answerable_states, human_states_plausible};
 use crate::world::query_vars::clip_to_unit_ball;
 use crate::world::{Control, HORIZON, QueryVars, Scenario, Trajectory, World};
 use rayon::prelude::*;
@@ -153,12 +153,7 @@ impl Drive {
         controls: [Control<f64>; HORIZON],
     ) -> Option<Self> {
         let human = scenario.human_trajectory(world, &controls);
-        let in_pane = !world.has_limits()
-            || human
-                .states
-                .iter()
-                .all(|s| s[0].abs() <= HUMAN_LIMIT && s[3] >= 0.0);
-        in_pane.then(|| Drive {
+        human_states_plausible(world, &human.states).then(|| Drive {
             bad: touches_or_leaves(&world.road, &human.states, &other.states),
             phi: world.features(&human.states, &other.states),
             controls,
@@ -209,6 +204,48 @@ fn best_for(w: &Weights, drives: &[Drive]) -> Option<usize> {
         .map(|(i, d)| (i, crate::reward::dot(w, &d.phi)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i)
+}
+
+/// The [`SHORTLIST`] drives of `entry` most voted for (`votes`, one per drive), most first.
+fn shortlist<'e>(entry: &'e Entry, votes: &[usize]) -> Vec<&'e Drive> {
+    let mut order: Vec<usize> = (0..entry.drives.len()).filter(|&i| votes[i] > 0).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(votes[i]));
+    order
+        .iter()
+        .take(SHORTLIST)
+        .map(|&i| &entry.drives[i])
+        .collect()
+}
+
+/// Every pair of `candidates` a person can be asked about in `entry`'s scenario, scored by the
+/// acquisition over `screen`'s (coarse) samples.
+fn screened_pairs(screen: &Context<'_>, entry: &Entry, candidates: &[&Drive]) -> Vec<Pick> {
+    let paper = !screen.world.has_limits();
+    let other = entry.scenario.other_trajectory(screen.world);
+    let mut picks = Vec::new();
+    for (i, x) in candidates.iter().enumerate() {
+        for y in &candidates[i + 1..] {
+            let psi = clip_to_unit_ball(std::array::from_fn(|k| x.phi[k] - y.phi[k]));
+            // `limits::is_answerable` on the states at hand (A and B apart somewhere, not both
+            // touching at once); the paper's world asks only that they differ.
+            let answerable = if paper {
+                x.human.max_distance(&y.human) >= SAME_DRIVE
+            } else {
+                answerable_states(&other.states, &x.human.states, &y.human.states)
+            };
+            if (x.bad && y.bad) || norm(&psi) < super::DEGENERATE_PSI || !answerable {
+                continue;
+            }
+            picks.push(Pick {
+                scenario: entry.scenario.clone(),
+                a: x.controls,
+                b: y.controls,
+                psi,
+                value: screen.score(&psi).0,
+            });
+        }
+    }
+    picks
 }
 
 /// A candidate query: scenario, A, B, acquisition value.
@@ -275,47 +312,13 @@ impl QueryGenerator for PlausibleDrives {
             acquisition: ctx.acquisition,
             answers: ctx.answers,
         };
-        let paper = !ctx.world.has_limits();
         let mut screened: Vec<Pick> = library
             .par_iter()
             .enumerate()
             .flat_map_iter(|(s, entry)| {
-                let votes = &votes[s];
-                let other = entry.scenario.other_trajectory(ctx.world);
-                let mut order: Vec<usize> =
-                    (0..entry.drives.len()).filter(|&i| votes[i] > 0).collect();
-                order.sort_by_key(|&i| std::cmp::Reverse(votes[i]));
-                let mut candidates: Vec<&Drive> = order
-                    .iter()
-                    .take(SHORTLIST)
-                    .map(|&i| &entry.drives[i])
-                    .collect();
+                let mut candidates = shortlist(entry, &votes[s]);
                 candidates.extend(refined.iter().filter(|(rs, _)| *rs == s).map(|(_, d)| d));
-                let mut picks: Vec<Pick> = Vec::new();
-                for (i, x) in candidates.iter().enumerate() {
-                    for y in &candidates[i + 1..] {
-                        let psi = clip_to_unit_ball(std::array::from_fn(|k| x.phi[k] - y.phi[k]));
-                        // `limits::is_answerable` on the states at hand (A and B apart somewhere,
-                        // not both touching at once); the paper's world asks only that they
-                        // differ.
-                        let answerable = if paper {
-                            x.human.max_distance(&y.human) >= SAME_DRIVE
-                        } else {
-                            answerable_states(&other.states, &x.human.states, &y.human.states)
-                        };
-                        if (x.bad && y.bad) || norm(&psi) < super::DEGENERATE_PSI || !answerable {
-                            continue;
-                        }
-                        picks.push(Pick {
-                            scenario: entry.scenario.clone(),
-                            a: x.controls,
-                            b: y.controls,
-                            psi,
-                            value: screen.score(&psi).0,
-                        });
-                    }
-                }
-                picks
+                screened_pairs(&screen, entry, &candidates)
             })
             .collect();
         screened.sort_by(|x, y| y.value.total_cmp(&x.value));

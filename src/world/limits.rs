@@ -81,9 +81,14 @@ pub fn human_is_plausible(
     vars: &QueryVars<f64>,
     controls: &[super::Control<f64>; HORIZON],
 ) -> bool {
+    human_states_plausible(world, &world.rollout(&vars.human_start(), controls))
+}
+
+/// True when your car's states stay in the drawn pane ([`HUMAN_LIMIT`]) moving forward (always,
+/// in the paper's world).
+pub fn human_states_plausible(world: &World, states: &[State<f64>]) -> bool {
     world.model == WorldModel::Paper
-        || world
-            .rollout(&vars.human_start(), controls)
+        || states
             .iter()
             .all(|s| s[0].abs() <= HUMAN_LIMIT && s[3] >= 0.0)
 }
