@@ -25,6 +25,7 @@ use crate::rng::{Purpose, Stream};
 use crate::world::features::reward;
 use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Scenario, World, lift, value};
 use nalgebra::{Const, U1};
+use rayon::prelude::*;
 use num_dual::DualSVec64;
 
 const N: usize = HORIZON * CONTROL_DIM;
@@ -215,8 +216,9 @@ fn robust_search(
         ..*settings
     };
     let starts = robust_starts(bounds, hint);
+    // In parallel, collected in the starts' order: the search does not depend on the threads.
     let mut screened: Vec<Plan> = starts
-        .iter()
+        .par_iter()
         .map(|s| plan_from(world, bounds, scenario, w, s, &screen))
         .collect();
     screened.sort_by(|a, b| b.1.total_cmp(&a.1));
@@ -249,21 +251,28 @@ fn polish_best(
     candidates: &[Plan],
     mut best: Option<Plan>,
     settings: &optim::Settings,
-    keep: impl Fn(&[Control<f64>; HORIZON]) -> bool,
+    keep: impl Fn(&[Control<f64>; HORIZON]) -> bool + Sync,
 ) -> Option<Plan> {
     let polish = optim::Settings {
         max_iters: settings.max_iters.max(POLISH_ITERS),
         ..*settings
     };
-    for (u, value) in candidates.iter().take(POLISHED) {
-        let polished = plan_from(world, bounds, scenario, w, u, &polish);
-        let kept = if keep(&polished.0) {
-            polished
-        } else {
-            (*u, *value)
-        };
-        if best.is_none_or(|b| kept.1 > b.1) {
-            best = Some(kept);
+    // Polished in parallel, kept in the candidates' order (the same best on any threads).
+    let kept: Vec<Plan> = candidates
+        .par_iter()
+        .take(POLISHED)
+        .map(|(u, value)| {
+            let polished = plan_from(world, bounds, scenario, w, u, &polish);
+            if keep(&polished.0) {
+                polished
+            } else {
+                (*u, *value)
+            }
+        })
+        .collect();
+    for plan in kept {
+        if best.is_none_or(|b| plan.1 > b.1) {
+            best = Some(plan);
         }
     }
     best
