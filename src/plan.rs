@@ -25,8 +25,8 @@ use crate::rng::{Purpose, Stream};
 use crate::world::features::reward;
 use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Scenario, World, lift, value};
 use nalgebra::{Const, U1};
-use rayon::prelude::*;
 use num_dual::DualSVec64;
+use rayon::prelude::*;
 
 const N: usize = HORIZON * CONTROL_DIM;
 type D = DualSVec64<N>;

@@ -58,10 +58,38 @@ fn personas_rate_the_learned_reward_best() {
             .lines()
             .find(|l| l.starts_with("| active") && l.contains(&teacher))
             .expect("a Likert row");
+        let header: Vec<&str> = likert
+            .lines()
+            .find(|l| l.starts_with("| arm"))
+            .expect("the Likert table's header")
+            .split('|')
+            .map(str::trim)
+            .collect();
+        let column = |name: &str| {
+            header
+                .iter()
+                .position(|h| *h == name)
+                .unwrap_or_else(|| panic!("a column {name}: {header:?}"))
+        };
         let cells: Vec<&str> = row.split('|').map(str::trim).collect();
-        let p: f64 = cells[8].trim_start_matches("< ").parse().expect("p");
+        let p: f64 = cells[column("p")]
+            .trim_start_matches("< ")
+            .parse()
+            .expect("p");
         assert!(p < 0.01, "{persona}: {row}");
-        assert!(cells[9].starts_with("0 of 30"), "{persona}: {row}");
+        assert!(
+            cells[column("w* breaking a hard rule")].starts_with("0 of 30"),
+            "{persona}: {row}"
+        );
+        // w* − w1 over the runs: a mean and its interval.
+        let over: Vec<f64> = cells[column("w* − w1")]
+            .split(|c: char| c == '[' || c == ']' || c == ',' || c.is_whitespace())
+            .filter_map(|x| x.parse().ok())
+            .collect();
+        assert!(
+            over.len() == 3 && over[1] <= over[0] && over[0] <= over[2],
+            "{persona}: {row}"
+        );
     }
 }
 

@@ -12,6 +12,7 @@
 //! ```
 
 pub mod curves;
+pub mod likert_runs;
 pub mod plots;
 pub mod report;
 

@@ -3,6 +3,7 @@
 //! non-synthesis, and the timings).
 
 use super::curves::{Curve, compare_all_queries, compare_at, runs_of};
+use super::likert_runs::{RunLikert, mean_with_interval, paired};
 use super::{Outcome, Plan};
 use crate::query::{Method, QuerySpace};
 use crate::stats::{PairedTTest, mean_sd, median, quantile};
@@ -435,8 +436,8 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
     );
     let _ = writeln!(
         s,
-        "| arm | runs | w* | w1 | w2 | F | df | p | w* breaking a hard rule | its own plan breaking one | ceiling | regret |\n\
-         | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+        "| arm | runs | w* | w1 | w2 | F | df | p | w* − w1 | w* breaking a hard rule | its own plan breaking one | ceiling | regret |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
     for (i, _) in plan.arms.iter().enumerate() {
         let runs: Vec<_> = runs_of(outcome, i)
@@ -470,14 +471,19 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
             .sum();
         let broken: usize = runs.iter().map(|l| l.rules_broken).sum();
         let own: usize = runs.iter().map(|l| l.own_broken).sum();
-        let (ceiling, regret) = ceiling_and_regret(&runs);
+        let per_run: Vec<RunLikert> = runs.iter().filter_map(|l| RunLikert::of(l)).collect();
+        let over_slight: Vec<f64> = per_run.iter().filter_map(|r| r.over_slight).collect();
+        let over_slight = mean_with_interval(&over_slight);
+        let regrets: Vec<f64> = per_run.iter().filter_map(|r| r.regret).collect();
+        let ceiling = ceiling_of(&runs);
+        let regret = mean_with_interval(&regrets);
         let (f, df, p) = match (stats.f, stats.df, stats.p) {
             (Some(f), Some((a, b)), Some(p)) => (format!("{f:.1}"), format!("{a},{b}"), fmt_p(p)),
             _ => ("—".into(), "—".into(), "—".into()),
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {f} | {df} | {p} | {broken} of {learned} | {own} of {learned} | {ceiling} | {regret} |",
+            "| {} | {} | {} | {} | {} | {f} | {df} | {p} | {over_slight} | {broken} of {learned} | {own} of {learned} | {ceiling} | {regret} |",
             arm_name(plan, i),
             runs.len(),
             cell(Condition::Learned),
@@ -500,28 +506,89 @@ fn write_likert(s: &mut String, plan: &Plan, outcome: &Outcome) {
          \"Its own plan\": the reward's own best drive (the robust planner's), before a touching \
          best is replaced by the best that keeps clear. Ceiling: a persona's best rating of any \
          drive in each w* item's scenario (`drivepref personas --ceiling`), mean over the items; \
-         regret: ceiling − rating given, mean over the w* items."
+         regret: ceiling − rating given, mean over the w* items. w* − w1: w*'s rating minus w1's \
+         in the same scenario. Regret and w* − w1 are a mean over runs of each run's mean, with \
+         the 95 % t-based confidence interval over runs (one run's scenarios share its w*)."
     );
+    write_likert_compared(s, plan, outcome);
 }
 
-/// A persona arm's mean ceiling and regret over its w* items, formatted (— for other teachers).
-fn ceiling_and_regret(runs: &[&crate::experiment::LikertRun]) -> (String, String) {
-    let pairs: Vec<(f64, f64)> = runs
+/// Arms of a group (the same settings and teacher) compared run by run: run r of every arm has
+/// the same seed and scenarios, so the paired t-test over runs is the fair test of a method's
+/// Likert phase against another's.
+fn write_likert_compared(s: &mut String, plan: &Plan, outcome: &Outcome) {
+    let runs_of_arm = |arm: usize| -> Vec<(usize, RunLikert)> {
+        runs_of(outcome, arm)
+            .filter_map(|r| Some((r.run, RunLikert::of(r.likert.as_ref()?)?)))
+            .collect()
+    };
+    let mut rows = Vec::new();
+    for (i, a) in plan.arms.iter().enumerate() {
+        let Some(first) = plan.arms.iter().position(|b| b.group() == a.group()) else {
+            continue;
+        };
+        if first == i {
+            continue;
+        }
+        let (x, y) = (runs_of_arm(i), runs_of_arm(first));
+        let cell = |t: Option<PairedTTest>| match t {
+            Some(t) => {
+                let h = crate::stats::t_half_width(t.sd_diff, t.n, 0.95).unwrap_or(f64::NAN);
+                (
+                    t.n.to_string(),
+                    format!(
+                        "{:+.2} [{:+.2}, {:+.2}]",
+                        t.mean_diff,
+                        t.mean_diff - h,
+                        t.mean_diff + h
+                    ),
+                    fmt_p(t.p),
+                )
+            }
+            None => ("—".into(), "—".into(), "—".into()),
+        };
+        let (n, learned, p_learned) = cell(paired(&x, &y, |r| Some(r.learned)));
+        let (_, over, p_over) = cell(paired(&x, &y, |r| r.over_slight));
+        rows.push(format!(
+            "| {} | {} | {} − {} | {n} | {learned} | {p_learned} | {over} | {p_over} |",
+            a.setting,
+            a.teacher,
+            a.method_label(),
+            plan.arms[first].method_label(),
+        ));
+    }
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\n## Likert phase: methods compared run by run\n\n\
+         Differences of each run's mean (the later arm minus the group's first), with the 95 % \
+         t-based confidence interval and the paired t-test over runs. The arms rate the same \
+         scenarios, so a persona's regret differs by minus the w* rating's difference.\n\n\
+         | setting | teacher | methods | runs | w* rating | p | w* − w1 | p |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for r in rows {
+        let _ = writeln!(s, "{r}");
+    }
+}
+
+/// A persona arm's mean ceiling over its w* items, formatted (— for other teachers).
+fn ceiling_of(runs: &[&crate::experiment::LikertRun]) -> String {
+    let ceilings: Vec<f64> = runs
         .iter()
         .flat_map(|l| l.ratings.iter())
         .filter(|r| r.condition == crate::likert::Condition::Learned)
-        .filter_map(|r| {
-            r.ceiling
-                .map(|c| (f64::from(c), f64::from(c) - f64::from(r.rating)))
-        })
+        .filter_map(|r| r.ceiling.map(f64::from))
         .collect();
-    if pairs.is_empty() {
-        return ("—".into(), "—".into());
+    if ceilings.is_empty() {
+        return "—".into();
     }
-    let n = pairs.len() as f64;
-    let ceiling = pairs.iter().map(|p| p.0).sum::<f64>() / n;
-    let regret = pairs.iter().map(|p| p.1).sum::<f64>() / n;
-    (format!("{ceiling:.2}"), format!("{regret:.2}"))
+    format!(
+        "{:.2}",
+        ceilings.iter().sum::<f64>() / ceilings.len() as f64
+    )
 }
 
 /// `likert.csv`: one row per rating (arm, run, seed, scenario, condition, rating, the hard
@@ -673,6 +740,97 @@ fn join_and(items: &[String]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::elicit::EngineConfig;
+    use crate::experiment::{Arm, LikertRow, LikertRun, RunResult};
+    use crate::likert::Condition;
+    use crate::teacher::Teacher;
+
+    /// Two methods of one group; the second rates w* one point higher in every run, and its w1
+    /// as the first's.
+    #[test]
+    fn likert_methods_are_compared_run_by_run() {
+        let arms: Vec<Arm> = [Method::Active, Method::Plausible]
+            .into_iter()
+            .map(|method| Arm {
+                setting: "test".into(),
+                teacher: Teacher::Ideal,
+                engine: EngineConfig {
+                    method,
+                    ..EngineConfig::default()
+                },
+                w_true: crate::config::PAPER_W_TRUE,
+            })
+            .collect();
+        let plan = Plan {
+            arms,
+            runs: 3,
+            queries: 2,
+            seed: 1,
+            checkpoints: Vec::new(),
+            likert: true,
+            teacher_timeout: std::time::Duration::from_secs(1),
+        };
+        let row = |scenario: &str, condition, rating| LikertRow {
+            scenario: scenario.into(),
+            condition,
+            rating,
+            broken: Vec::new(),
+            own_broken: Vec::new(),
+            ceiling: None,
+        };
+        let result = |arm: usize, run: usize, base: u8| RunResult {
+            arm,
+            run,
+            seed: 1 + run as u64,
+            m: vec![0.5, 0.6],
+            relative: vec![None, None],
+            relative_prior: vec![None, None],
+            ms: vec![1.0, 1.0],
+            disagreements: 0,
+            both_bad: 0,
+            prior: Vec::new(),
+            posterior: Vec::new(),
+            likert: Some(LikertRun {
+                ratings: vec![
+                    row("a", Condition::Learned, base + arm as u8),
+                    row("a", Condition::Slight, base),
+                    row("b", Condition::Learned, base + 1 + arm as u8),
+                ],
+                rules_broken: 0,
+                own_broken: 0,
+                dropped: 0,
+            }),
+        };
+        let outcome = Outcome {
+            results: (0..2)
+                .flat_map(|arm| (0..3).map(move |run| result(arm, run, 3 + run as u8)))
+                .collect(),
+            cancelled: false,
+            wall: std::time::Duration::from_secs(1),
+            threads: 1,
+            failure: None,
+        };
+        let mut s = String::new();
+        write_likert(&mut s, &plan, &outcome);
+        let compared = s
+            .split("## Likert phase: methods compared run by run")
+            .nth(1)
+            .expect("the comparison section");
+        // w*'s mean rating: +1 in every run (t = ∞, p = 0); w* − w1 in scenario a: 0 for the
+        // first arm, 1 for the second.
+        assert!(
+            compared.contains(
+                "| test | ideal | plausible − active | 3 | +1.00 [+1.00, +1.00] | < 1e-300 | \
+                 +1.00 [+1.00, +1.00] | < 1e-300 |"
+            ),
+            "{compared}"
+        );
+        // The first arm's w* − w1 is 0 in every run; regret is undefined without a ceiling.
+        assert!(
+            s.contains("| 0.00 [0.00, 0.00] | 0 of 6 | 0 of 6 | — | — |"),
+            "{s}"
+        );
+    }
 
     #[test]
     fn checkpoints_keep_the_last_query() {
