@@ -156,6 +156,7 @@ pub fn summary(
     write_preamble(&mut s, plan, outcome, meta);
     write_m_table(&mut s, plan, outcome, curves, &cps);
     write_relative_table(&mut s, plan, curves, &cps);
+    write_methods_compared(&mut s, plan, outcome, &cps);
 
     let comps = comparisons(plan);
     if !comps.is_empty() {
@@ -524,29 +525,11 @@ fn write_likert_compared(s: &mut String, plan: &Plan, outcome: &Outcome) {
     };
     let mut rows = Vec::new();
     for (i, a) in plan.arms.iter().enumerate() {
-        let Some(first) = plan.arms.iter().position(|b| b.group() == a.group()) else {
+        let Some(first) = group_first(plan, i) else {
             continue;
         };
-        if first == i {
-            continue;
-        }
         let (x, y) = (runs_of_arm(i), runs_of_arm(first));
-        let cell = |t: Option<PairedTTest>| match t {
-            Some(t) => {
-                let h = crate::stats::t_half_width(t.sd_diff, t.n, 0.95).unwrap_or(f64::NAN);
-                (
-                    t.n.to_string(),
-                    format!(
-                        "{:+.2} [{:+.2}, {:+.2}]",
-                        t.mean_diff,
-                        t.mean_diff - h,
-                        t.mean_diff + h
-                    ),
-                    fmt_p(t.p),
-                )
-            }
-            None => ("—".into(), "—".into(), "—".into()),
-        };
+        let cell = |t: Option<PairedTTest>| difference_cells(t, 2);
         let (n, learned, p_learned) = cell(paired(&x, &y, |r| Some(r.learned)));
         let (_, over, p_over) = cell(paired(&x, &y, |r| r.over_slight));
         rows.push(format!(
@@ -572,6 +555,95 @@ fn write_likert_compared(s: &mut String, plan: &Plan, outcome: &Outcome) {
     for r in rows {
         let _ = writeln!(s, "{r}");
     }
+}
+
+/// A paired difference as table cells: the number of pairs, "Δ [lo, hi]" (the 95 % t-based
+/// interval, `digits` decimals) and p; "—" for each when there is no test.
+fn difference_cells(t: Option<PairedTTest>, digits: usize) -> (String, String, String) {
+    match t {
+        Some(t) => {
+            let h = crate::stats::t_half_width(t.sd_diff, t.n, 0.95).unwrap_or(f64::NAN);
+            (
+                t.n.to_string(),
+                format!(
+                    "{:+.digits$} [{:+.digits$}, {:+.digits$}]",
+                    t.mean_diff,
+                    t.mean_diff - h,
+                    t.mean_diff + h
+                ),
+                fmt_p(t.p),
+            )
+        }
+        None => ("—".into(), "—".into(), "—".into()),
+    }
+}
+
+/// The first arm of `arm`'s group (the same settings and teacher), when it is another arm:
+/// the one its method is compared against.
+fn group_first(plan: &Plan, arm: usize) -> Option<usize> {
+    let group = plan.arms[arm].group();
+    plan.arms
+        .iter()
+        .position(|b| b.group() == group)
+        .filter(|&first| first != arm)
+}
+
+/// Arms of a group compared run by run at each checkpoint: m and the relative reward against
+/// the prior, the later arm minus the group's first (run r of every arm has the same seed).
+fn write_methods_compared(s: &mut String, plan: &Plan, outcome: &Outcome, cps: &[usize]) {
+    let mut rows = Vec::new();
+    for i in 0..plan.arms.len() {
+        let Some(first) = group_first(plan, i) else {
+            continue;
+        };
+        for &q in cps {
+            let at = q - 1;
+            let m = paired_runs(outcome, i, first, |r| r.m.get(at).copied());
+            let prior = paired_runs(outcome, i, first, |r| {
+                r.relative_prior.get(at).copied().flatten().map(|x| x.0)
+            });
+            let (n, dm, pm) = difference_cells(m, 3);
+            let (_, dr, pr) = difference_cells(prior, 3);
+            let a = &plan.arms[i];
+            rows.push(format!(
+                "| {} | {} | {} − {} | {q} | {n} | {dm} | {pm} | {dr} | {pr} |",
+                a.setting,
+                a.teacher,
+                a.method_label(),
+                plan.arms[first].method_label()
+            ));
+        }
+    }
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\n## Methods compared run by run\n\n\
+         m and r_prior of the later arm minus the group's first, paired by run (the same seed), \
+         with the 95 % t-based confidence interval and the paired t-test over runs.\n\n\
+         | setting | teacher | methods | after | runs | m | p | r_prior | p |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for r in rows {
+        let _ = writeln!(s, "{r}");
+    }
+}
+
+/// The paired t-test of `value` over the runs both arms finished with one (a − b).
+fn paired_runs(
+    outcome: &Outcome,
+    a: usize,
+    b: usize,
+    value: impl Fn(&crate::experiment::RunResult) -> Option<f64>,
+) -> Option<PairedTTest> {
+    let (xs, ys): (Vec<f64>, Vec<f64>) = runs_of(outcome, a)
+        .filter_map(|ra| {
+            let rb = runs_of(outcome, b).find(|r| r.run == ra.run)?;
+            Some((value(ra)?, value(rb)?))
+        })
+        .unzip();
+    crate::stats::paired_t_test(&xs, &ys)
 }
 
 /// A persona arm's mean ceiling over its w* items, formatted (— for other teachers).
@@ -782,9 +854,9 @@ mod tests {
             arm,
             run,
             seed: 1 + run as u64,
-            m: vec![0.5, 0.6],
+            m: vec![0.5, 0.6 + 0.1 * arm as f64 + 0.01 * run as f64],
             relative: vec![None, None],
-            relative_prior: vec![None, None],
+            relative_prior: vec![None, Some((0.5 + 0.2 * arm as f64 - 0.1 * run as f64, 0.0))],
             ms: vec![1.0, 1.0],
             disagreements: 0,
             both_bad: 0,
@@ -829,6 +901,21 @@ mod tests {
         assert!(
             s.contains("| 0.00 [0.00, 0.00] | 0 of 6 | 0 of 6 | — | — |"),
             "{s}"
+        );
+        // m and r_prior run by run: +0.1 and +0.2 in every run after answer 2; r_prior was
+        // not measured after answer 1.
+        let mut m = String::new();
+        write_methods_compared(&mut m, &plan, &outcome, &[1, 2]);
+        assert!(
+            m.contains(
+                "| test | ideal | plausible − active | 2 | 3 | +0.100 [+0.100, +0.100] | \
+                 < 1e-300 | +0.200 [+0.200, +0.200] | < 1e-300 |"
+            ),
+            "{m}"
+        );
+        assert!(
+            m.contains("| plausible − active | 1 | 3 | +0.000 [+0.000, +0.000] | 1.0000 | — | — |"),
+            "{m}"
         );
     }
 
