@@ -90,7 +90,7 @@ impl QueryGenerator for RandomFeatures {
 
     fn generate(&mut self, ctx: &Context<'_>, rng: &mut Stream) -> Query {
         let psi = random_unit(rng, ctx.world.feature_count());
-        let v = ctx.score(&psi).0;
+        let v = ctx.value(&psi);
         abstract_query(psi, v, self.name())
     }
 }

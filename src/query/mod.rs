@@ -123,6 +123,11 @@ impl Context<'_> {
     pub fn score(&self, psi: &Weights) -> (f64, Weights) {
         self.acquisition.evaluate(self.samples, &self.model, psi)
     }
+
+    /// The acquisition value alone ([`Acquisition::value`]: the same bits as `score`'s).
+    pub fn value(&self, psi: &Weights) -> f64 {
+        self.acquisition.value(self.samples, &self.model, psi)
+    }
 }
 
 /// A way of choosing the next query.

@@ -26,7 +26,7 @@ impl QueryGenerator for NonActive {
         // `gen(samples, dumb=True)` is given the prior's samples then).
         let vars = initial_query(ctx, &self.cfg, FirstWeights::PriorSample, rng);
         let psi = vars.psi(ctx.world);
-        let objective = ctx.score(&psi).0;
+        let objective = ctx.value(&psi);
         Query::new(ctx.world, &vars, objective, self.name())
     }
 }

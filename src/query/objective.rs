@@ -58,6 +58,15 @@ impl Acquisition {
             Acquisition::Information => information_gain(samples, model, psi),
         }
     }
+
+    /// The value at ψ alone, bit for bit [`Acquisition::evaluate`]'s (for scoring many
+    /// candidates, where no gradient is followed).
+    pub fn value(self, samples: &Samples, model: &AnswerModel, psi: &Weights) -> f64 {
+        match self {
+            Acquisition::Volume => volume_removal(samples, model, psi).0,
+            Acquisition::Information => information_gain_value(samples, model, psi),
+        }
+    }
 }
 
 /// min{ E[1 − f_A(w)], E[1 − f_B(w)] } over the samples (eq. 9 with the empirical
@@ -121,6 +130,29 @@ pub fn information_gain(samples: &Samples, model: &AnswerModel, psi: &Weights) -
     }
     let ln2 = std::f64::consts::LN_2;
     (value / ln2, grad.map(|g| g / ln2))
+}
+
+/// [`information_gain`]'s value without its gradient: the same sums in the same order, so the
+/// same bits.
+pub fn information_gain_value(samples: &Samples, model: &AnswerModel, psi: &Weights) -> f64 {
+    let outcomes = model.outcomes();
+    let mut p_bar = [0.0; 3];
+    let mut neg_cond_entropy = 0.0;
+    for (i, w) in samples.w.iter().enumerate() {
+        let (beta, delta) = samples.params_of(i, model);
+        let probs = model.probs_and_slopes(dot(w, psi), beta, delta);
+        for (k, &(p, _)) in probs[..outcomes.len()].iter().enumerate() {
+            p_bar[k] += p;
+            neg_cond_entropy += p * p.max(1e-300).ln();
+        }
+    }
+    let n = samples.w.len().max(1) as f64;
+    let mut value = neg_cond_entropy / n;
+    for pb in &p_bar[..outcomes.len()] {
+        let pb = pb / n;
+        value -= pb * pb.max(1e-300).ln();
+    }
+    value / std::f64::consts::LN_2
 }
 
 /// The model as a probability of each answer: the hinge (not normalised) is read as the
@@ -216,6 +248,30 @@ mod tests {
             check_gradient(Acquisition::Volume, &s, &m, &psi);
             if m.rule == UpdateRule::Logistic {
                 check_gradient(Acquisition::Information, &s, &m, &psi);
+            }
+        }
+    }
+
+    /// The value-only information gain is the full one's value, bit for bit (the plausible
+    /// method's screening relies on it: its queries are those of journals written before).
+    #[test]
+    fn information_value_is_the_gradients_value_exactly() {
+        let mut rng = crate::rng::Stream::new(3, crate::rng::Purpose::Query, 0);
+        let w: Vec<Weights> = (0..64)
+            .map(|_| std::array::from_fn(|_| rng.uniform_in(-0.5, 0.5)))
+            .collect();
+        let s = samples(&w);
+        for m in models()
+            .into_iter()
+            .filter(|m| m.rule == UpdateRule::Logistic)
+        {
+            for _ in 0..20 {
+                let psi: Weights = std::array::from_fn(|_| rng.uniform_in(-1.0, 1.0));
+                let full = Acquisition::Information.evaluate(&s, &m, &psi).0;
+                let value = Acquisition::Information.value(&s, &m, &psi);
+                assert_eq!(full.to_bits(), value.to_bits(), "{m:?} {psi:?}");
+                let volume = Acquisition::Volume.evaluate(&s, &m, &psi).0;
+                assert_eq!(volume, Acquisition::Volume.value(&s, &m, &psi));
             }
         }
     }

@@ -241,7 +241,7 @@ fn screened_pairs(screen: &Context<'_>, entry: &Entry, candidates: &[&Drive]) ->
                 a: x.controls,
                 b: y.controls,
                 psi,
-                value: screen.score(&psi).0,
+                value: screen.value(&psi),
             });
         }
     }
@@ -326,7 +326,7 @@ impl QueryGenerator for PlausibleDrives {
         let best = screened
             .into_iter()
             .map(|p| Pick {
-                value: ctx.score(&p.psi).0,
+                value: ctx.value(&p.psi),
                 ..p
             })
             .max_by(|x, y| x.value.total_cmp(&y.value));

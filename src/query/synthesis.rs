@@ -216,7 +216,7 @@ impl ActiveSynthesis {
         } else {
             first_from.unwrap_or(*start)
         };
-        (vars, ctx.score(&vars.psi(ctx.world)).0)
+        (vars, ctx.value(&vars.psi(ctx.world)))
     }
 }
 
