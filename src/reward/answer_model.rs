@@ -146,6 +146,26 @@ impl AnswerModel {
         }
     }
 
+    /// [`AnswerModel::sum_log_prob_strict`] of the values in `ys`, which it overwrites: the
+    /// same terms summed in the same order (the same bits), computed in passes over the slice
+    /// (probabilities, then their logarithms) that the processor overlaps better than one.
+    pub fn sum_log_prob_strict_of(&self, ys: &mut [f64], beta: f64, delta: f64) -> f64 {
+        if self.lapse <= 0.0 {
+            return self.sum_log_prob_strict(ys.iter().copied(), beta, delta);
+        }
+        let (floor, keep) = (self.lapse / self.k(), 1.0 - self.lapse);
+        let rule = self.rule;
+        for y in ys.iter_mut() {
+            let by = beta * *y;
+            *y = match rule {
+                UpdateRule::Hinge if by < 0.0 => by.exp(),
+                UpdateRule::Hinge => 1.0,
+                UpdateRule::Logistic => logistic(by - delta),
+            };
+        }
+        ys.iter().map(|p| (floor + keep * p).ln()).sum()
+    }
+
     /// Σ_t log P(about equal | y_t): 0 when ties are not modelled (the hinge, or δ = 0).
     #[inline]
     pub fn sum_log_prob_ties(&self, ys: impl Iterator<Item = f64>, beta: f64, delta: f64) -> f64 {
@@ -314,6 +334,9 @@ mod tests {
                     .sum();
                 let sum = m.sum_log_prob_strict(ys.iter().copied(), beta, delta);
                 assert!((sum - strict).abs() < 1e-12, "{m:?}: {sum} vs {strict}");
+                let mut scratch = ys;
+                let of = m.sum_log_prob_strict_of(&mut scratch, beta, delta);
+                assert_eq!(of.to_bits(), sum.to_bits(), "{m:?}: {of} vs {sum}");
                 let ties: f64 = ys
                     .iter()
                     .map(|y| m.log_prob(Answer::Equal, *y, beta, delta))
