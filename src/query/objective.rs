@@ -99,6 +99,21 @@ pub fn volume_removal(samples: &Samples, model: &AnswerModel, psi: &Weights) -> 
 /// p̄_a = mean_i P_ai: I = −Σ_a p̄_a log p̄_a + mean_i Σ_a P_ai log P_ai, and, since
 /// Σ_a ∂P_ai = 0, ∂I/∂ψ = mean_i Σ_a (log P_ai − log p̄_a)·∂P_ai/∂y·w_i.
 pub fn information_gain(samples: &Samples, model: &AnswerModel, psi: &Weights) -> (f64, Weights) {
+    information::<true>(samples, model, psi)
+}
+
+/// [`information_gain`]'s value without its gradient: the same sums in the same order (one
+/// function computes both), so the same bits.
+pub fn information_gain_value(samples: &Samples, model: &AnswerModel, psi: &Weights) -> f64 {
+    information::<false>(samples, model, psi).0
+}
+
+/// I(answer; w) in bits, and with `GRADIENT` its gradient in ψ (else zeros).
+fn information<const GRADIENT: bool>(
+    samples: &Samples,
+    model: &AnswerModel,
+    psi: &Weights,
+) -> (f64, Weights) {
     let outcomes = model.outcomes();
     let mut p_bar = [0.0; 3];
     let mut slope_w = [[0.0; W_DIM]; 3];
@@ -111,9 +126,11 @@ pub fn information_gain(samples: &Samples, model: &AnswerModel, psi: &Weights) -
             let lp = p.max(1e-300).ln();
             p_bar[k] += p;
             neg_cond_entropy += p * lp;
-            for j in 0..W_DIM {
-                slope_w[k][j] += dp * w[j];
-                grad_cond[j] += dp * lp * w[j];
+            if GRADIENT {
+                for j in 0..W_DIM {
+                    slope_w[k][j] += dp * w[j];
+                    grad_cond[j] += dp * lp * w[j];
+                }
             }
         }
     }
@@ -124,35 +141,14 @@ pub fn information_gain(samples: &Samples, model: &AnswerModel, psi: &Weights) -
         let pb = p_bar[k] / n;
         let lpb = pb.max(1e-300).ln();
         value -= pb * lpb;
-        for j in 0..W_DIM {
-            grad[j] -= lpb * slope_w[k][j] / n;
+        if GRADIENT {
+            for j in 0..W_DIM {
+                grad[j] -= lpb * slope_w[k][j] / n;
+            }
         }
     }
     let ln2 = std::f64::consts::LN_2;
     (value / ln2, grad.map(|g| g / ln2))
-}
-
-/// [`information_gain`]'s value without its gradient: the same sums in the same order, so the
-/// same bits.
-pub fn information_gain_value(samples: &Samples, model: &AnswerModel, psi: &Weights) -> f64 {
-    let outcomes = model.outcomes();
-    let mut p_bar = [0.0; 3];
-    let mut neg_cond_entropy = 0.0;
-    for (i, w) in samples.w.iter().enumerate() {
-        let (beta, delta) = samples.params_of(i, model);
-        let probs = model.probs_and_slopes(dot(w, psi), beta, delta);
-        for (k, &(p, _)) in probs[..outcomes.len()].iter().enumerate() {
-            p_bar[k] += p;
-            neg_cond_entropy += p * p.max(1e-300).ln();
-        }
-    }
-    let n = samples.w.len().max(1) as f64;
-    let mut value = neg_cond_entropy / n;
-    for pb in &p_bar[..outcomes.len()] {
-        let pb = pb / n;
-        value -= pb * pb.max(1e-300).ln();
-    }
-    value / std::f64::consts::LN_2
 }
 
 /// The model as a probability of each answer: the hinge (not normalised) is read as the
