@@ -185,11 +185,27 @@ pub struct Progress {
 /// answer: once set, unfinished runs are dropped and the finished ones returned.
 pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) + Sync)) -> Outcome {
     let start = Instant::now();
-    // The true reward's best and worst trajectories, once per arm (before any run).
-    let references: Vec<RelativeReference> = plan
+    // The true reward's best and worst trajectories, once per distinct world, w_true and
+    // planner (before any run): arms that differ only in method or teacher share theirs (a
+    // reference is a deterministic function of those).
+    let same = |a: &Arm, b: &Arm| {
+        a.engine.world == b.engine.world
+            && a.engine.bounds == b.engine.bounds
+            && a.w_true == b.w_true
+            && a.engine.synthesis.planner == b.engine.synthesis.planner
+    };
+    let first_alike: Vec<usize> = plan
         .arms
+        .iter()
+        .map(|a| plan.arms.iter().position(|b| same(a, b)).unwrap_or(0))
+        .collect();
+    let distinct: Vec<usize> = (0..plan.arms.len())
+        .filter(|&i| first_alike[i] == i)
+        .collect();
+    let computed: Vec<RelativeReference> = distinct
         .par_iter()
-        .map(|a| {
+        .map(|&i| {
+            let a = &plan.arms[i];
             RelativeReference::new(
                 &a.engine.world,
                 &a.engine.bounds,
@@ -197,6 +213,13 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
                 &a.w_true,
                 &a.engine.synthesis.planner,
             )
+        })
+        .collect();
+    let references: Vec<&RelativeReference> = first_alike
+        .iter()
+        .map(|f| {
+            let k = distinct.iter().position(|d| d == f).unwrap_or(0);
+            &computed[k]
         })
         .collect();
     let queries_done = AtomicUsize::new(0);
@@ -213,7 +236,7 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
             if cancel.load(Ordering::Relaxed) {
                 return None;
             }
-            let r = run_one(plan, arm, run, &references[arm], cancel, &|| {
+            let r = run_one(plan, arm, run, references[arm], cancel, &|| {
                 let q = queries_done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress(Progress {
                     queries_done: q,
