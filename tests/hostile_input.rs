@@ -115,6 +115,17 @@ fn a_scenario_with_an_absurd_speed_is_refused() {
     );
 }
 
+/// A scenario file where a directory of them is asked for: said so, not "Not a directory".
+#[test]
+fn a_scenario_file_for_the_scenario_directory_is_refused_by_name() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/brake-ahead.toml");
+    refused(
+        &["run", "--scenarios", file],
+        2,
+        "is a file: --scenarios takes a directory",
+    );
+}
+
 /// A 4-answer oracle journal with a Likert phase (all event kinds but undo), and one with an
 /// undo.
 fn journals(dir: &std::path::Path) -> (String, String) {

@@ -261,6 +261,12 @@ pub fn builtin_scenarios() -> Vec<NamedScenario> {
 /// Every `*.toml` in `dir`, in file-name order.
 pub fn load_scenario_dir(dir: &Path) -> Result<Vec<NamedScenario>, InputError> {
     let shown = dir.display().to_string();
+    if dir.is_file() {
+        return Err(InputError::new(
+            &shown,
+            "is a file: --scenarios takes a directory of *.toml scenario files",
+        ));
+    }
     let entries =
         std::fs::read_dir(dir).map_err(|e| InputError::new(&shown, format!("cannot read: {e}")))?;
     let mut paths: Vec<_> = entries
