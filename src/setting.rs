@@ -44,5 +44,8 @@ pub fn within(key: &'static str, v: f64, range: Range) -> Result<(), SettingErro
     }
 }
 
-/// Queries of a run or a session (`oracle.queries`, `tui.queries`, `--queries`).
+/// Queries of a session (`tui.queries`) and of each run of an experiment.
 pub const QUERIES: Range = Range::closed(1.0, 100_000.0);
+/// Queries of an `oracle` run (`oracle.queries`, `--queries`): 0 measures the prior alone, what
+/// the learner drives before any answer.
+pub const ORACLE_QUERIES: Range = Range::closed(0.0, 100_000.0);

@@ -111,6 +111,41 @@ fn json_lines_with_a_summary() {
     assert!(s["m"].is_f64() && s["median_ms"].is_f64() && s["p95_ms"].is_f64());
 }
 
+/// `--queries 0`: no question, the prior alone measured (what it drives before any answer); an
+/// experiment refuses it.
+#[test]
+fn zero_queries_measure_the_prior_alone() {
+    let o = run(&["oracle", "--queries", "0", "--seed", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 1, "{out}");
+    let fields: Vec<&str> = lines[0].split(' ').collect();
+    assert_eq!(
+        &fields[..3],
+        ["final:", "method=plausible", "queries=0"],
+        "{out}"
+    );
+    let keys: Vec<&str> = fields[3..]
+        .iter()
+        .map(|f| f.split('=').next().unwrap_or(""))
+        .collect();
+    // No query: no time per query and no share of bad questions.
+    assert_eq!(
+        keys,
+        ["m", "rel", "rel_min", "rel_prior", "rel_prior_min"],
+        "{out}"
+    );
+    let prior: f64 = fields[6]
+        .strip_prefix("rel_prior=")
+        .and_then(|v| v.parse().ok())
+        .expect("rel_prior");
+    // The prior's signs already drive better than the mean prior draw (docs/results.md).
+    assert!(prior > 0.2 && prior < 0.95, "{out}");
+    let e = run(&["experiment", "--queries", "0", "--runs", "1"]);
+    assert_input_error(&e, &["--queries", "at least 1 query"]);
+}
+
 fn assert_input_error(o: &std::process::Output, parts: &[&str]) {
     assert_eq!(o.status.code(), Some(2), "stderr: {}", stderr(o));
     let err = stderr(o);

@@ -224,6 +224,17 @@ fn plan(args: &ExperimentArgs) -> Result<Plan, InputError> {
             }
         }
     }
+    if first.oracle.queries == 0 {
+        // `oracle --queries 0` measures the prior alone; an experiment's curves need answers.
+        return Err(InputError::flag(
+            "--queries",
+            format!(
+                "an experiment needs at least 1 query (`drivepref oracle --queries 0` measures \
+                 the prior alone); must be in {}",
+                drivepref::setting::QUERIES
+            ),
+        ));
+    }
     Ok(Plan {
         arms,
         runs: args.runs,

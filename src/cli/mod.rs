@@ -33,7 +33,7 @@ enum Command {
     /// Run a simulated user headless (the paper's simulation experiment, one run).
     #[command(
         mut_arg("seed", |a| a.help("Seed of every random draw (default: 1, config oracle.seed)")),
-        mut_arg("queries", |a| a.help("Number of queries (default: 200, config oracle.queries)")),
+        mut_arg("queries", |a| a.help("Number of queries; 0 measures the prior alone, before any answer (default: 200, config oracle.queries)")),
     )]
     Oracle(oracle_cmd::OracleArgs),
     /// The paper's simulation experiment: methods × runs × queries, with t-tests and plots.

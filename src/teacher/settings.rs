@@ -6,7 +6,7 @@ use super::Teacher;
 use crate::query::Method;
 use crate::range::Range;
 use crate::reward::{Weights, normalized};
-use crate::setting::{QUERIES, SettingError, within};
+use crate::setting::{ORACLE_QUERIES, SettingError, within};
 use crate::world::World;
 use crate::world::settings::default_w_true;
 use serde::{Deserialize, Serialize};
@@ -94,7 +94,7 @@ impl OracleSection {
                 ),
             ));
         }
-        within("queries", self.queries as f64, QUERIES)?;
+        within("queries", self.queries as f64, ORACLE_QUERIES)?;
         Ok(OracleSettings {
             method,
             seed: self.seed,
