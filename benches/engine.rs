@@ -6,17 +6,15 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use drivepref::config::default_w_true;
 use drivepref::elicit::{Elicitation, EngineConfig};
-use drivepref::oracle;
 use drivepref::plan::{plan, plan_robust};
 use drivepref::query::{ActiveSynthesis, Context, QueryGenerator, random_vars};
 use drivepref::reward::AdaptiveMetropolis;
 use drivepref::rng::{Purpose, Stream};
-use drivepref::teacher::{Teacher, Teaching, TeachingPlan};
 use drivepref::world::Scenario;
 use std::hint::black_box;
 
 mod common;
-use common::posterior_after;
+use common::{elicitation_after, posterior_after};
 
 /// The settings benchmarked: drivepref's defaults and the paper's.
 fn presets() -> [(&'static str, EngineConfig); 2] {
@@ -155,31 +153,7 @@ fn tui_latency(c: &mut Criterion) {
             method,
             ..EngineConfig::default()
         };
-        let mut e = Elicitation::new(cfg.clone());
-        let w_true = default_w_true(e.config().world.model);
-        let world = e.config().world.clone();
-        let mut teacher = Teaching::start(
-            &Teacher::Ideal,
-            &world,
-            TeachingPlan {
-                queries: 10,
-                likert: false,
-                timeout: std::time::Duration::from_secs(30),
-            },
-        )
-        .expect("in-process teacher");
-        let _ = oracle::run(
-            &mut e,
-            &mut teacher,
-            &mut drivepref::session::NullLog,
-            &drivepref::oracle::Run {
-                w_true: &w_true,
-                queries: 10,
-                already_shown: None,
-                relative: None,
-            },
-            |_, _| std::ops::ControlFlow::Continue(()),
-        );
+        let e = elicitation_after(&cfg, 10);
         let history: Vec<_> = e.history().map(|(q, a)| (q.clone(), a)).collect();
         let name = match method {
             Method::Active => "tui/active/answer key to next query (after 10 answers)".to_string(),

@@ -6,9 +6,9 @@ use drivepref::oracle;
 use drivepref::reward::Posterior;
 use drivepref::teacher::{Teacher, Teaching, TeachingPlan};
 
-/// A posterior holding `n` answers of the ideal teacher to the config's own queries (its
+/// An elicitation holding `n` answers of the ideal teacher to the config's own queries (its
 /// method's), with the world's default w_true.
-pub fn posterior_after(cfg: &EngineConfig, n: usize) -> Posterior {
+pub fn elicitation_after(cfg: &EngineConfig, n: usize) -> Elicitation {
     let mut e = Elicitation::new(cfg.clone());
     let mut teacher = Teaching::start(
         &Teacher::Ideal,
@@ -32,5 +32,10 @@ pub fn posterior_after(cfg: &EngineConfig, n: usize) -> Posterior {
         },
         |_, _| std::ops::ControlFlow::Continue(()),
     );
-    e.posterior().clone()
+    e
+}
+
+/// The posterior of [`elicitation_after`].
+pub fn posterior_after(cfg: &EngineConfig, n: usize) -> Posterior {
+    elicitation_after(cfg, n).posterior().clone()
 }

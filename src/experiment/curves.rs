@@ -85,7 +85,23 @@ pub fn compare_all_queries(outcome: &Outcome, a: usize, b: usize) -> Option<Pair
 
 /// The paired t-test over runs of m after answer `query` alone.
 pub fn compare_at(outcome: &Outcome, a: usize, b: usize, query: usize) -> Option<PairedTTest> {
-    let (xs, ys) = pairs(outcome, a, b, Some(query));
+    let at = query.checked_sub(1)?;
+    paired_over_runs(outcome, a, b, |r| r.m.get(at).copied())
+}
+
+/// The paired t-test of `value` (a − b) over the runs both arms finished with one.
+pub fn paired_over_runs(
+    outcome: &Outcome,
+    a: usize,
+    b: usize,
+    value: impl Fn(&RunResult) -> Option<f64>,
+) -> Option<PairedTTest> {
+    let (xs, ys): (Vec<f64>, Vec<f64>) = runs_of(outcome, a)
+        .filter_map(|ra| {
+            let rb = runs_of(outcome, b).find(|r| r.run == ra.run)?;
+            Some((value(ra)?, value(rb)?))
+        })
+        .unzip();
     paired_t_test(&xs, &ys)
 }
 

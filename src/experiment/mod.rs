@@ -194,13 +194,18 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
             && a.w_true == b.w_true
             && a.engine.synthesis.planner == b.engine.synthesis.planner
     };
-    let first_alike: Vec<usize> = plan
-        .arms
-        .iter()
-        .map(|a| plan.arms.iter().position(|b| same(a, b)).unwrap_or(0))
-        .collect();
-    let distinct: Vec<usize> = (0..plan.arms.len())
-        .filter(|&i| first_alike[i] == i)
+    // `slot[arm]`: the reference it uses, in `distinct` (the first arm of each kind).
+    let mut distinct: Vec<usize> = Vec::new();
+    let slot: Vec<usize> = (0..plan.arms.len())
+        .map(|i| {
+            distinct
+                .iter()
+                .position(|&d| same(&plan.arms[d], &plan.arms[i]))
+                .unwrap_or_else(|| {
+                    distinct.push(i);
+                    distinct.len() - 1
+                })
+        })
         .collect();
     let computed: Vec<RelativeReference> = distinct
         .par_iter()
@@ -213,13 +218,6 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
                 &a.w_true,
                 &a.engine.synthesis.planner,
             )
-        })
-        .collect();
-    let references: Vec<&RelativeReference> = first_alike
-        .iter()
-        .map(|f| {
-            let k = distinct.iter().position(|d| d == f).unwrap_or(0);
-            &computed[k]
         })
         .collect();
     let queries_done = AtomicUsize::new(0);
@@ -236,7 +234,7 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
             if cancel.load(Ordering::Relaxed) {
                 return None;
             }
-            let r = run_one(plan, arm, run, references[arm], cancel, &|| {
+            let r = run_one(plan, arm, run, &computed[slot[arm]], cancel, &|| {
                 let q = queries_done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress(Progress {
                     queries_done: q,
@@ -409,6 +407,24 @@ fn run_one(
     }))
 }
 
+/// Arms of one group for tests: setting "test", the ideal teacher, the paper's w_true, one arm
+/// per method on `engine`.
+#[cfg(test)]
+pub(crate) fn test_arms(methods: &[Method], engine: &EngineConfig) -> Vec<Arm> {
+    methods
+        .iter()
+        .map(|&method| Arm {
+            setting: "test".into(),
+            teacher: Teacher::Ideal,
+            engine: EngineConfig {
+                method,
+                ..engine.clone()
+            },
+            w_true: crate::config::PAPER_W_TRUE,
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -418,18 +434,7 @@ mod tests {
         let mut engine = EngineConfig::paper();
         engine.sampler.samples = 200;
         engine.sampler.burn_in = 200;
-        let arms = [Method::Active, Method::NonActive]
-            .into_iter()
-            .map(|method| Arm {
-                setting: "test".into(),
-                teacher: Teacher::Ideal,
-                engine: EngineConfig {
-                    method,
-                    ..engine.clone()
-                },
-                w_true: PAPER_W_TRUE,
-            })
-            .collect();
+        let arms = test_arms(&[Method::Active, Method::NonActive], &engine);
         Plan {
             arms,
             runs: 2,

@@ -2,7 +2,7 @@
 //! paper's table, H1/H2 t-tests with a Bonferroni note, an honest account of active against
 //! non-synthesis, and the timings).
 
-use super::curves::{Curve, compare_all_queries, compare_at, runs_of};
+use super::curves::{Curve, compare_all_queries, compare_at, paired_over_runs, runs_of};
 use super::likert_runs::{RunLikert, mean_with_interval, paired};
 use super::{Outcome, Plan};
 use crate::query::{Method, QuerySpace};
@@ -598,8 +598,8 @@ fn write_methods_compared(s: &mut String, plan: &Plan, outcome: &Outcome, cps: &
         };
         for &q in cps {
             let at = q - 1;
-            let m = paired_runs(outcome, i, first, |r| r.m.get(at).copied());
-            let prior = paired_runs(outcome, i, first, |r| {
+            let m = paired_over_runs(outcome, i, first, |r| r.m.get(at).copied());
+            let prior = paired_over_runs(outcome, i, first, |r| {
                 r.relative_prior.get(at).copied().flatten().map(|x| x.0)
             });
             let (n, dm, pm) = difference_cells(m, 3);
@@ -628,22 +628,6 @@ fn write_methods_compared(s: &mut String, plan: &Plan, outcome: &Outcome, cps: &
     for r in rows {
         let _ = writeln!(s, "{r}");
     }
-}
-
-/// The paired t-test of `value` over the runs both arms finished with one (a − b).
-fn paired_runs(
-    outcome: &Outcome,
-    a: usize,
-    b: usize,
-    value: impl Fn(&crate::experiment::RunResult) -> Option<f64>,
-) -> Option<PairedTTest> {
-    let (xs, ys): (Vec<f64>, Vec<f64>) = runs_of(outcome, a)
-        .filter_map(|ra| {
-            let rb = runs_of(outcome, b).find(|r| r.run == ra.run)?;
-            Some((value(ra)?, value(rb)?))
-        })
-        .unzip();
-    crate::stats::paired_t_test(&xs, &ys)
 }
 
 /// A persona arm's mean ceiling over its w* items, formatted (— for other teachers).
@@ -813,26 +797,17 @@ fn join_and(items: &[String]) -> String {
 mod tests {
     use super::*;
     use crate::elicit::EngineConfig;
-    use crate::experiment::{Arm, LikertRow, LikertRun, RunResult};
+    use crate::experiment::{LikertRow, LikertRun, RunResult};
     use crate::likert::Condition;
-    use crate::teacher::Teacher;
 
     /// Two methods of one group; the second rates w* one point higher in every run, and its w1
     /// as the first's.
     #[test]
     fn likert_methods_are_compared_run_by_run() {
-        let arms: Vec<Arm> = [Method::Active, Method::Plausible]
-            .into_iter()
-            .map(|method| Arm {
-                setting: "test".into(),
-                teacher: Teacher::Ideal,
-                engine: EngineConfig {
-                    method,
-                    ..EngineConfig::default()
-                },
-                w_true: crate::config::PAPER_W_TRUE,
-            })
-            .collect();
+        let arms = crate::experiment::test_arms(
+            &[Method::Active, Method::Plausible],
+            &EngineConfig::default(),
+        );
         let plan = Plan {
             arms,
             runs: 3,

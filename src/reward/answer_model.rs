@@ -130,18 +130,10 @@ impl AnswerModel {
             // Eq. 14 as the original computes it: Σ min(0, β·I_t·φ_t·w).
             (UpdateRule::Hinge, false) => ys.map(|y| (beta * y).min(0.0)).sum(),
             (UpdateRule::Logistic, false) => ys.map(|y| log_logistic(beta * y - delta)).sum(),
-            (rule, true) => {
+            (_, true) => {
                 let (floor, keep) = (self.lapse / self.k(), 1.0 - self.lapse);
-                ys.map(|y| {
-                    let by = beta * y;
-                    let p = match rule {
-                        UpdateRule::Hinge if by < 0.0 => by.exp(),
-                        UpdateRule::Hinge => 1.0,
-                        UpdateRule::Logistic => logistic(by - delta),
-                    };
-                    (floor + keep * p).ln()
-                })
-                .sum()
+                ys.map(|y| (floor + keep * self.strict_fit(y, beta, delta)).ln())
+                    .sum()
             }
         }
     }
@@ -154,16 +146,22 @@ impl AnswerModel {
             return self.sum_log_prob_strict(ys.iter().copied(), beta, delta);
         }
         let (floor, keep) = (self.lapse / self.k(), 1.0 - self.lapse);
-        let rule = self.rule;
         for y in ys.iter_mut() {
-            let by = beta * *y;
-            *y = match rule {
-                UpdateRule::Hinge if by < 0.0 => by.exp(),
-                UpdateRule::Hinge => 1.0,
-                UpdateRule::Logistic => logistic(by - delta),
-            };
+            *y = self.strict_fit(*y, beta, delta);
         }
         ys.iter().map(|p| (floor + keep * p).ln()).sum()
+    }
+
+    /// The update's factor for a sign-folded strict answer at y = I·w·ψ, before the lapse:
+    /// min(1, e^{βy}) for the hinge, σ(βy − δ) for the logistic rule.
+    #[inline]
+    fn strict_fit(&self, y: f64, beta: f64, delta: f64) -> f64 {
+        let by = beta * y;
+        match self.rule {
+            UpdateRule::Hinge if by < 0.0 => by.exp(),
+            UpdateRule::Hinge => 1.0,
+            UpdateRule::Logistic => logistic(by - delta),
+        }
     }
 
     /// Σ_t log P(about equal | y_t): 0 when ties are not modelled (the hinge, or δ = 0).
