@@ -21,6 +21,7 @@ use crate::input_error::{InputError, line_of_key};
 use crate::query::{Acquisition, Method, QuerySpace};
 use crate::setting::SettingError;
 use crate::world::WorldModel;
+use crate::world::road_features::Roughness;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -156,7 +157,8 @@ impl Config {
     /// The compiled-in defaults of the program that wrote journal format `format`: what a key
     /// its header's config leaves out meant then. Format 1 (before the road world, git
     /// cacb60b^): the paper's world and w_true, single-start planning, the logistic model with
-    /// β = 30 and a 10 % lapse. Formats 2 and 3: today's.
+    /// β = 30 and a 10 % lapse. Formats 2–4: the road-6 w_true; formats ≤ 4: one chain; formats
+    /// ≤ 5: the squared roughness.
     pub fn defaults_of_format(format: u32) -> Config {
         let mut cfg = Config::default();
         if format < 2 {
@@ -171,6 +173,10 @@ impl Config {
         if format < 5 {
             // One chain per query until format 5 (no `chains` key).
             cfg.posterior.chains = 1;
+        }
+        if format < 6 {
+            // The squared change until format 6 (no `roughness` key).
+            cfg.world.roughness = Roughness::Squared.name().into();
         }
         cfg
     }

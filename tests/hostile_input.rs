@@ -54,6 +54,7 @@ fn out_of_range_settings_are_refused_with_file_line_and_key() {
         ("world", "friction", "1e20"),
         ("world", "dt", "9.2e18"),
         ("world", "dt", "1e308"),
+        ("world", "roughness", "\"cubed\""),
         ("oracle", "queries", "99999999999999"),
     ] {
         let cfg = config(section, key, value);

@@ -573,3 +573,33 @@ fn an_older_description_of_a_built_in_scenario_still_verifies() {
     let (verify, export, first) = verdicts(&older);
     assert_eq!((verify, export), (Some(0), Some(0)), "{first}");
 }
+
+/// A format 5 journal drove the squared roughness: it verifies as it was written, and the same
+/// lines labelled format 6 (whose default is the absolute change) do not, so the format decides.
+#[test]
+fn a_format_5_journal_verifies_with_the_roughness_of_its_day() {
+    let dir = temp_dir("journal-format5-roughness");
+    let text: Vec<String> = std::fs::read_to_string("docs/examples/s-format5.jsonl")
+        .expect("docs journal")
+        .lines()
+        .map(str::to_string)
+        .collect();
+    assert!(text[0].contains("\"format\":5"), "{}", text[0]);
+    assert!(!text[0].contains("roughness"), "{}", text[0]);
+    let as_written = write(&dir, "f5.jsonl", &text);
+    let ok = run(&["replay", "--verify", &as_written]);
+    assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
+    let mut relabelled = text.clone();
+    relabelled[0] = edit(&text[0], |v| v["format"] = 6.into());
+    let path = write(&dir, "f6.jsonl", &relabelled);
+    let bad = run(&["replay", "--verify", &path]);
+    assert!(!bad.status.success(), "{}", stdout(&bad));
+    // Naming the old roughness in a format 6 header makes it verify again.
+    relabelled[0] = edit(&text[0], |v| {
+        v["format"] = 6.into();
+        v["config"]["world"]["roughness"] = "squared".into();
+    });
+    let path = write(&dir, "f6-squared.jsonl", &relabelled);
+    let ok = run(&["replay", "--verify", &path]);
+    assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
+}

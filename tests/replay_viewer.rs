@@ -84,11 +84,10 @@ fn the_viewer_shows_queries_and_ratings_as_they_were_shown() {
             .collect::<Vec<_>>(),
         &first.scenario,
     );
-    let alone = drivepref::tui::lane_plot::y_range(&[
-        &view.ratings[0].item.human,
-        &view.ratings[0].item.other,
-    ]);
-    assert!(live.0 <= alone.0 + 1e-12 && live.1 >= alone.1 - 1e-12);
+    // The frame is your car's (`plot_frame::y_range` takes your car's drives, whatever the other
+    // car does): the items of one scenario share its start, so each is drawn as if alone.
+    let alone = drivepref::tui::lane_plot::y_range(&[&view.ratings[0].item.human]);
+    assert!((live.0 - alone.0).abs() < 1e-12 && (live.1 - alone.1).abs() < 1e-12);
 
     // --text: the posterior mean after each answer, as the journal recorded it.
     let text = stdout(&run(&["replay", "--text", js]));

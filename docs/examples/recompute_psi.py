@@ -68,7 +68,12 @@ def soft_min(values, tau):
     return k - tau * math.log(sum(math.exp(-(v - k) / tau) for v in values))
 
 
-def features(h, o, count):
+def rough_cost(z, squared):
+    # Format 6 on: a smoothed |z|; formats 5 and earlier (`roughness = "squared"`): z squared.
+    return z * z if squared else math.sqrt(z * z + 0.05**2) - 0.05
+
+
+def features(h, o, count, squared):
     edge = lanes = speed = heading = deviation = left = right = rough = 0.0
     for t in range(1, 6):
         s, prev = h[t], h[t - 1]
@@ -80,7 +85,7 @@ def features(h, o, count):
         deviation += ((s[3] - 0.5) / 0.5) ** 2
         left += math.exp(-((x - CENTRES[0]) ** 2) / (2 * SIGMA**2))
         right += math.exp(-((x - CENTRES[2]) ** 2) / (2 * SIGMA**2))
-        rough += ((s[2] - prev[2]) / 0.2) ** 2 + ((s[3] - prev[3]) / 0.2) ** 2
+        rough += rough_cost((s[2] - prev[2]) / 0.2, squared) + rough_cost((s[3] - prev[3]) / 0.2, squared)
     points = [closest_point(h[t], h[t + 1], o[t], o[t + 1]) for t in range(5)]
     q_soft = soft_min([a * a + c * c for a, c, _, _ in points], 0.25)
     g_soft = soft_min([gap(*p) for p in points], 0.005)
@@ -111,6 +116,8 @@ def main(path):
         if count is None:
             sys.exit("a road-world journal is needed")
         dt, alpha = world["dt"], world["friction"]
+        # Roughness counted the squared change until format 6 (no `roughness` key then).
+        squared = world.get("roughness", "squared") == "squared"
         for line in f:
             ev = json.loads(line)
             if ev.get("type") != "query" or len(ev["vars"]) != 38:
@@ -120,7 +127,7 @@ def main(path):
             other = rollout(v[4:8], controls(8), dt, alpha)
             a = rollout(v[0:4], controls(18), dt, alpha)
             b = rollout(v[0:4], controls(28), dt, alpha)
-            fa, fb = features(a, other, count), features(b, other, count)
+            fa, fb = features(a, other, count, squared), features(b, other, count, squared)
             psi = [x - y for x, y in zip(fa, fb)]
             norm = math.sqrt(sum(x * x for x in psi))
             if norm > 1:

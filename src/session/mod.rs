@@ -30,7 +30,9 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// they are drawn in (`likert::Visibility::Cells`); formats 1–3 are replanned by distance alone.
 /// 5: the road world has ten features; a format 2–4 journal's `road` is read as `road-6` (its
 /// first six, computed exactly as then).
-pub const FORMAT_VERSION: u32 = 5;
+/// 6: the road world's roughness counts the absolute change between steps
+/// (`world.roughness = "absolute"`); a format 5 journal is read with the squared change it drove.
+pub const FORMAT_VERSION: u32 = 6;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

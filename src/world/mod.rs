@@ -63,6 +63,8 @@ pub struct World {
     pub model: WorldModel,
     pub dynamics: Dynamics,
     pub road: Road,
+    /// How the road world's roughness counts a change (`world.roughness`; no effect elsewhere).
+    pub roughness: road_features::Roughness,
 }
 
 impl World {
@@ -152,10 +154,14 @@ impl World {
                 pad(&f)
             }
             WorldModel::Road => pad(&road_features::trajectory_features(
-                &self.road, human, other,
+                &self.road,
+                self.roughness,
+                human,
+                other,
             )),
             WorldModel::RoadSix => {
-                let f = road_features::trajectory_features(&self.road, human, other);
+                let f =
+                    road_features::trajectory_features(&self.road, self.roughness, human, other);
                 let first: [T; road_features::ROAD6_FEATURES] = std::array::from_fn(|i| f[i]);
                 pad(&first)
             }

@@ -94,6 +94,54 @@ pub const COLLISION_SOFTMIN: f64 = 0.25;
 /// roughness.
 pub const ROUGH_HEADING: f64 = 0.2;
 pub const ROUGH_SPEED: f64 = 0.2;
+/// The ε of roughness's smoothed absolute change ρ(z) = √(z² + ε²) − ε, in the units of z
+/// (z = Δθ/0.2 or Δv/0.2: ε is 0.01 rad, or 0.01 of speed, per step).
+pub const ROUGH_SMOOTHING: f64 = 0.05;
+
+/// How roughness (feature 9) counts a change between steps: `world.roughness` in config.toml.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Roughness {
+    /// Journal format 6 on: the smoothed absolute change ρ(z) = √(z² + ε²) − ε, ε =
+    /// [`ROUGH_SMOOTHING`]. Two turns of 0.1 rad cost what one of 0.2 rad does: the ride is as
+    /// rough as the turning and braking it adds up to, however it is spread over the steps, and
+    /// small corrections count. Measured (docs/results.md, "Roughness as the turning added up"):
+    /// with the squared change, a simulated rider who counts turns and speed changes was rated
+    /// 0.70 below its best possible; with this, 0.28.
+    #[default]
+    Absolute,
+    /// Journal formats 5 and earlier: the squared change z², which barely sees small
+    /// corrections (a tenth of the unit costs a hundredth) and weighs one sharp turn far above
+    /// the same turning spread out.
+    Squared,
+}
+
+impl Roughness {
+    pub const ALL: [Roughness; 2] = [Roughness::Absolute, Roughness::Squared];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Roughness::Absolute => "absolute",
+            Roughness::Squared => "squared",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.name() == s)
+    }
+
+    /// The cost of one step's change z (in the feature's units).
+    #[inline]
+    fn cost<T: Scalar>(self, z: T) -> T {
+        match self {
+            Roughness::Absolute => {
+                (z * z + lift::<T>(ROUGH_SMOOTHING * ROUGH_SMOOTHING)).sqrt()
+                    - lift::<T>(ROUGH_SMOOTHING)
+            }
+            Roughness::Squared => z * z,
+        }
+    }
+}
+
 /// Temperature of the soft minimum over the steps' gaps (road units).
 pub const GAP_SOFTMIN: f64 = 0.005;
 /// Smoothing of the gap's ramp r(z), in units of the touching distance.
@@ -223,6 +271,7 @@ pub fn soft_min<T: Scalar>(q: &[T], tau: f64) -> T {
 /// ten features (a `road-6` world reads the first six).
 pub fn trajectory_features<T: Scalar>(
     road: &Road,
+    roughness: Roughness,
     human: &[State<T>; HORIZON + 1],
     other: &[State<T>; HORIZON + 1],
 ) -> [T; ROAD_FEATURES] {
@@ -252,7 +301,7 @@ pub fn trajectory_features<T: Scalar>(
         let prev = &human[t - 1];
         let turn = (h[2] - prev[2]) * (1.0 / ROUGH_HEADING);
         let brake = (h[3] - prev[3]) * (1.0 / ROUGH_SPEED);
-        rough += turn * turn + brake * brake;
+        rough += roughness.cost(turn) + roughness.cost(brake);
     }
     let approach: [Approach<T>; HORIZON] =
         std::array::from_fn(|t| closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1]));
@@ -332,12 +381,12 @@ mod tests {
         let human: [State<f64>; HORIZON + 1] =
             std::array::from_fn(|t| [0.0, 0.4 * t as f64, FRAC_PI_2, 2.0]);
         let other = [[0.0, 0.6, FRAC_PI_2, 0.0]; HORIZON + 1];
-        let f = trajectory_features(&road, &human, &other);
+        let f = trajectory_features(&road, Roughness::Absolute, &human, &other);
         assert!(f[4] > 0.9, "{}", f[4]);
         // Beside it in the next lane, the same motion is far from contact.
         let beside: [State<f64>; HORIZON + 1] =
             std::array::from_fn(|t| [0.13, 0.4 * t as f64, FRAC_PI_2, 2.0]);
-        let g = trajectory_features(&road, &beside, &other);
+        let g = trajectory_features(&road, Roughness::Absolute, &beside, &other);
         assert!(g[4] < 0.3, "{}", g[4]);
         assert!(min_centre_distance(&human, &other) < 1e-9);
         assert!((min_centre_distance(&beside, &other) - 0.13).abs() < 1e-9);
@@ -348,7 +397,7 @@ mod tests {
         let road = Road::default();
         let h = straight(0.0, 0.0, 0.5);
         let o = straight(0.13, 5.0, 0.5);
-        let f = trajectory_features(&road, &h, &o);
+        let f = trajectory_features(&road, Roughness::Absolute, &h, &o);
         let c2 = 1.0 / (2.0 * 0.0325f64.powi(2));
         assert!((f[1] - (1.0 + 2.0 * (-c2 * 0.13f64.powi(2)).exp())).abs() < 1e-12);
         assert!((f[2] - 0.5).abs() < 1e-12);
@@ -360,7 +409,39 @@ mod tests {
         let inside = s * (1.0f64 + (-(0.195 - 0.0375) / s).exp()).ln();
         assert!(f[0] > 0.0 && f[0] < 2.0 * inside / 0.13 + 1e-3);
         // Speed deviation: stopped or at top speed costs 1.
-        let stopped = trajectory_features(&road, &straight(0.0, 0.0, 0.0), &o);
+        let stopped = trajectory_features(&road, Roughness::Absolute, &straight(0.0, 0.0, 0.0), &o);
         assert!((stopped[5] - 1.0).abs() < 1e-12);
+    }
+
+    /// Roughness by hand: one turn of 0.2 rad costs about 1/5 either way; the same turning in
+    /// two steps of 0.1 costs about as much counted absolutely and half as much squared.
+    #[test]
+    fn roughness_adds_up_the_turning_when_absolute() {
+        let road = Road::default();
+        let o = straight(0.13, 5.0, 0.5);
+        let turning = |turns: &[f64]| {
+            let mut h = straight(0.0, 0.0, 0.5);
+            let mut theta = FRAC_PI_2;
+            for (t, s) in h.iter_mut().enumerate().skip(1) {
+                theta += turns.get(t - 1).copied().unwrap_or(0.0);
+                s[2] = theta;
+            }
+            h
+        };
+        let rough =
+            |r: Roughness, turns: &[f64]| trajectory_features(&road, r, &turning(turns), &o)[8];
+        let e = ROUGH_SMOOTHING;
+        let one = ((1.0f64 + e * e).sqrt() - e) / 5.0;
+        assert!((rough(Roughness::Absolute, &[0.2]) - one).abs() < 1e-12);
+        assert!((rough(Roughness::Squared, &[0.2]) - 0.2).abs() < 1e-12);
+        let two_abs = rough(Roughness::Absolute, &[0.1, 0.1]);
+        assert!((two_abs - 2.0 * ((0.25f64 + e * e).sqrt() - e) / 5.0).abs() < 1e-12);
+        assert!(two_abs > 0.9 * one, "{two_abs} against {one}");
+        assert!((rough(Roughness::Squared, &[0.1, 0.1]) - 0.1).abs() < 1e-12);
+        // Straight on at a steady speed: nothing.
+        assert!(rough(Roughness::Absolute, &[]).abs() < 1e-15);
+        assert_eq!(Roughness::parse("absolute"), Some(Roughness::Absolute));
+        assert_eq!(Roughness::parse("squared"), Some(Roughness::Squared));
+        assert_eq!(Roughness::parse("L2"), None);
     }
 }

@@ -1,6 +1,8 @@
-//! The `[world]` section of `config.toml`: which world, its time step and friction, and each
+//! The `[world]` section of `config.toml`: which world, its time step and friction, how the road
+//! world counts roughness, and each
 //! world's default true reward (`oracle.w_true` when none is given).
 
+use super::road_features::Roughness;
 use super::{Dynamics, FEATURE_DIM, Road, World, WorldModel};
 use crate::range::Range;
 use crate::setting::{SettingError, within};
@@ -57,6 +59,10 @@ pub struct WorldSection {
     pub model: String,
     pub dt: f64,
     pub friction: f64,
+    /// How the road world's roughness counts a change between steps: `absolute` (journal
+    /// format 6 on) or `squared` (formats 5 and earlier,
+    /// [`crate::config::Config::defaults_of_format`]). See [`Roughness`].
+    pub roughness: String,
 }
 
 impl Default for WorldSection {
@@ -66,6 +72,7 @@ impl Default for WorldSection {
             model: WorldModel::Road.name().into(),
             dt: d.dt,
             friction: d.friction,
+            roughness: Roughness::default().name().into(),
         }
     }
 }
@@ -84,6 +91,15 @@ impl WorldSection {
         })?;
         within("dt", self.dt, DT)?;
         within("friction", self.friction, FRICTION)?;
+        let roughness = Roughness::parse(&self.roughness).ok_or_else(|| {
+            SettingError::new(
+                "roughness",
+                format!(
+                    "unknown roughness `{}`: expected absolute or squared",
+                    self.roughness
+                ),
+            )
+        })?;
         Ok(World {
             model,
             dynamics: Dynamics {
@@ -91,6 +107,7 @@ impl WorldSection {
                 friction: self.friction,
             },
             road: Road::default(),
+            roughness,
         })
     }
 }
