@@ -158,7 +158,7 @@ impl Config {
     /// its header's config leaves out meant then. Format 1 (before the road world, git
     /// cacb60b^): the paper's world and w_true, single-start planning, the logistic model with
     /// β = 30 and a 10 % lapse. Formats 2–4: the road-6 w_true; formats ≤ 4: one chain; formats
-    /// ≤ 5: the squared roughness.
+    /// ≤ 5: the squared roughness, and planned drives kept off the other car only.
     pub fn defaults_of_format(format: u32) -> Config {
         let mut cfg = Config::default();
         if format < 2 {
@@ -175,8 +175,10 @@ impl Config {
             cfg.posterior.chains = 1;
         }
         if format < 6 {
-            // The squared change until format 6 (no `roughness` key).
+            // The squared change until format 6 (no `roughness` key), and only contact a hard
+            // limit of the drive planned for a reward (no `keep_on_road` key).
             cfg.world.roughness = Roughness::Squared.name().into();
+            cfg.world.keep_on_road = false;
         }
         cfg
     }

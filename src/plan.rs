@@ -302,15 +302,19 @@ pub fn touches(world: &World, scenario: &Scenario, u: &[Control<f64>; HORIZON]) 
     crate::world::geometry::min_gap(&human.states, &other.states) <= 0.0
 }
 
-/// What the car drives for w: [`plan_robust`], with contact a hard limit in the `road` world.
+/// What the car drives for w: [`plan_robust`], with contact a hard limit in the `road` world, and
+/// leaving the road one too where the world says so (`World::keep_on_road`, journal format 6 on).
 /// A reward is a preference, not a safety case: a learned reward that weighs speed well above
 /// collision may prefer to graze the other car (measured: 4 of 100 sporty-persona rewards did in
-/// `overtake-slow-car`). The road world already rules out what no car does (reversing); when the
-/// reward's best trajectory touches the other car, the car drives the best contact-free one the
-/// search found instead: of the screened runs and the starts themselves, the [`POLISHED`] best
-/// contact-free ones are polished, and a polish that drifts into contact keeps its contact-free
-/// start. If nothing is contact-free, the best trajectory is kept. The `paper` world, and a best
-/// trajectory that keeps clear, are exactly [`plan_robust`]'s.
+/// `overtake-slow-car`), and one that dislikes the outer lanes may prefer to leave the road
+/// rather than steer back into one (measured: 1 of 30 cautious-persona rewards in
+/// `drift-to-edge`). The road world already rules out what no car does (reversing); when the
+/// reward's best trajectory breaks a limit, the car drives the best one the search found that
+/// keeps them instead: of the screened runs and the starts themselves, the [`POLISHED`] best
+/// that keep every limit are polished, and a polish that drifts out keeps its start. If none
+/// keeps every limit, the best contact-free one is driven the same way (road kept or not); if
+/// nothing is contact-free, the best trajectory is kept. The `paper` world, and a best
+/// trajectory that keeps the limits, are exactly [`plan_robust`]'s.
 pub fn plan_drive(
     world: &World,
     bounds: &Bounds,
@@ -332,12 +336,14 @@ pub fn plan_drive_and_own(
 ) -> ([Control<f64>; HORIZON], [Control<f64>; HORIZON]) {
     let search = robust_search(world, bounds, scenario, w, None, settings);
     let best = search.best;
-    if !world.has_limits() || !touches(world, scenario, &best.0) {
+    let on_road = world.keep_on_road;
+    let keeps_all = |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, u, on_road);
+    if !world.has_limits() || keeps_all(&best.0) {
         return (best.0, best.0);
     }
     // The screened results, and the starts themselves (a start that brakes may keep clear where
-    // every screened run was drawn into contact), contact-free, best first.
-    let mut clear: Vec<Plan> = search
+    // every screened run was drawn into contact).
+    let pool: Vec<Plan> = search
         .screened
         .iter()
         .copied()
@@ -347,13 +353,34 @@ pub fn plan_drive_and_own(
                 .iter()
                 .map(|u| (*u, reward_of(world, scenario, w, u))),
         )
-        .filter(|(u, _)| !touches(world, scenario, u))
         .collect();
-    clear.sort_by(|a, b| b.1.total_cmp(&a.1));
-    polish_best(world, bounds, scenario, w, &clear, None, settings, |u| {
-        !touches(world, scenario, u)
-    })
-    .map_or((best.0, best.0), |s| (s.0, best.0))
+    // Every limit first; then contact alone (where no drive found keeps to the road).
+    let tiers: &[bool] = if on_road { &[true, false] } else { &[false] };
+    for &road in tiers {
+        let keeps = |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, u, road);
+        let mut clear: Vec<Plan> = pool.iter().copied().filter(|(u, _)| keeps(u)).collect();
+        clear.sort_by(|a, b| b.1.total_cmp(&a.1));
+        if let Some(s) = polish_best(world, bounds, scenario, w, &clear, None, settings, keeps) {
+            return (s.0, best.0);
+        }
+    }
+    (best.0, best.0)
+}
+
+/// Whether your car driving `u` keeps clear of the other car and, with `on_road`, keeps its
+/// centre on the road (`world::geometry::touches_or_leaves`, the continuous motion).
+fn keeps_limits(
+    world: &World,
+    scenario: &Scenario,
+    u: &[Control<f64>; HORIZON],
+    on_road: bool,
+) -> bool {
+    if !on_road {
+        return !touches(world, scenario, u);
+    }
+    let human = scenario.human_trajectory(world, u);
+    let other = scenario.other_trajectory(world);
+    !crate::world::geometry::touches_or_leaves(&world.road, &human.states, &other.states)
 }
 
 #[cfg(test)]
@@ -451,9 +478,17 @@ mod tests {
                 let s = &sc.scenario;
                 let robust = plan_robust(&world, &bounds, s, w, None, &settings);
                 let drive = plan_drive(&world, &bounds, s, w, &settings);
-                if !touches(&world, s, &robust) {
-                    // A best trajectory that keeps clear is driven as it is.
+                if keeps_limits(&world, s, &robust, true) {
+                    // A best trajectory that keeps clear and on the road is driven as it is.
                     assert_eq!(drive, robust, "{}", sc.name);
+                    continue;
+                }
+                if !touches(&world, s, &robust) {
+                    // It leaves the road: the drive keeps clear, and no better than the best.
+                    assert!(!touches(&world, s, &drive), "{} {w:?}", sc.name);
+                    assert!(
+                        reward_of(&world, s, w, &drive) <= reward_of(&world, s, w, &robust) + 1e-9
+                    );
                     continue;
                 }
                 // Zero controls keep clear in every built-in scenario (scenario_file's test),
@@ -472,5 +507,38 @@ mod tests {
             plan_drive(&paper, &paper.bounds(), s, &w, &settings),
             plan_robust(&paper, &paper.bounds(), s, &w, None, &settings)
         );
+    }
+
+    /// A learned reward (the active method's for the cautious persona, seed 3, 20 answers) that
+    /// dislikes the outer lanes leaves the road in `drift-to-edge` rather than steer back into
+    /// the right lane: the car keeps to the road where the world says so (format 6), and drives
+    /// the reward's own plan where only contact is a limit (format 5).
+    #[test]
+    fn the_car_keeps_to_the_road_when_the_world_says_so() {
+        let world = World::road();
+        let bounds = world.bounds();
+        let settings = crate::query::SynthesisConfig::default().planner;
+        let sc = crate::world::scenario_file::builtin_scenarios()
+            .into_iter()
+            .find(|s| s.name == "drift-to-edge")
+            .expect("drift-to-edge");
+        let s = &sc.scenario;
+        let w: Weights = [
+            -0.266, 0.113, -0.285, 0.196, -0.339, -0.444, -0.261, -0.347, -0.092, 0.178,
+        ];
+        let own = plan_robust(&world, &bounds, s, &w, None, &settings);
+        assert!(
+            !keeps_limits(&world, s, &own, true),
+            "its own plan leaves the road"
+        );
+        assert!(!touches(&world, s, &own));
+        let drive = plan_drive(&world, &bounds, s, &w, &settings);
+        assert!(keeps_limits(&world, s, &drive, true), "{drive:?}");
+        assert!(reward_of(&world, s, &w, &drive) < reward_of(&world, s, &w, &own));
+        let contact_only = World {
+            keep_on_road: false,
+            ..world.clone()
+        };
+        assert_eq!(plan_drive(&contact_only, &bounds, s, &w, &settings), own);
     }
 }

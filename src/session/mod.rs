@@ -31,7 +31,9 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// 5: the road world has ten features; a format 2–4 journal's `road` is read as `road-6` (its
 /// first six, computed exactly as then).
 /// 6: the road world's roughness counts the absolute change between steps
-/// (`world.roughness = "absolute"`); a format 5 journal is read with the squared change it drove.
+/// (`world.roughness = "absolute"`), and the drive planned for a reward keeps to the road as a
+/// hard limit (`world.keep_on_road`); a format 5 journal is read with the squared change and
+/// contact alone, as it drove.
 pub const FORMAT_VERSION: u32 = 6;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.

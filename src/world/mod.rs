@@ -65,6 +65,10 @@ pub struct World {
     pub road: Road,
     /// How the road world's roughness counts a change (`world.roughness`; no effect elsewhere).
     pub roughness: road_features::Roughness,
+    /// Whether the drive planned for a reward in the road world keeps your car's centre on the
+    /// road as a hard limit, as it keeps it off the other car (`world.keep_on_road`, journal
+    /// format 6 on; [`crate::plan::plan_drive`]). No effect in the paper's world.
+    pub keep_on_road: bool,
 }
 
 impl World {
@@ -77,6 +81,7 @@ impl World {
     pub fn road() -> Self {
         World {
             model: WorldModel::Road,
+            keep_on_road: true,
             ..World::default()
         }
     }

@@ -63,6 +63,10 @@ pub struct WorldSection {
     /// format 6 on) or `squared` (formats 5 and earlier,
     /// [`crate::config::Config::defaults_of_format`]). See [`Roughness`].
     pub roughness: String,
+    /// Whether the drive planned for a reward keeps to the road as a hard limit, as it keeps
+    /// clear of the other car (true from journal format 6; false before, when only contact was
+    /// one). See [`World::keep_on_road`].
+    pub keep_on_road: bool,
 }
 
 impl Default for WorldSection {
@@ -73,6 +77,7 @@ impl Default for WorldSection {
             dt: d.dt,
             friction: d.friction,
             roughness: Roughness::default().name().into(),
+            keep_on_road: true,
         }
     }
 }
@@ -108,6 +113,7 @@ impl WorldSection {
             },
             road: Road::default(),
             roughness,
+            keep_on_road: self.keep_on_road,
         })
     }
 }
