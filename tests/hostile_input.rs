@@ -55,6 +55,7 @@ fn out_of_range_settings_are_refused_with_file_line_and_key() {
         ("world", "dt", "9.2e18"),
         ("world", "dt", "1e308"),
         ("world", "roughness", "\"cubed\""),
+        ("world", "keep_on_road", "\"yes\""),
         ("oracle", "queries", "99999999999999"),
     ] {
         let cfg = config(section, key, value);

@@ -58,7 +58,7 @@ pub fn lift<T: Scalar>(x: f64) -> T {
 }
 
 /// The world: its model, car dynamics and road. Both cars obey the same dynamics.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct World {
     pub model: WorldModel,
     pub dynamics: Dynamics,
@@ -71,6 +71,20 @@ pub struct World {
     pub keep_on_road: bool,
 }
 
+impl Default for World {
+    /// The paper's world with the original constants, and today's road settings (which it does
+    /// not use), as `[world]`'s defaults give them.
+    fn default() -> Self {
+        World {
+            model: WorldModel::default(),
+            dynamics: Dynamics::default(),
+            road: Road::default(),
+            roughness: road_features::Roughness::default(),
+            keep_on_road: true,
+        }
+    }
+}
+
 impl World {
     /// The paper's world with the original constants.
     pub fn paper() -> Self {
@@ -81,7 +95,6 @@ impl World {
     pub fn road() -> Self {
         World {
             model: WorldModel::Road,
-            keep_on_road: true,
             ..World::default()
         }
     }
