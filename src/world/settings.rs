@@ -1,6 +1,6 @@
 //! The `[world]` section of `config.toml`: which world, its time step and friction, how the road
-//! world counts roughness, and each
-//! world's default true reward (`oracle.w_true` when none is given).
+//! world counts roughness, whether the car's planned drive keeps to the road, and each world's
+//! default true reward (`oracle.w_true` when none is given).
 
 use super::road_features::Roughness;
 use super::{Dynamics, FEATURE_DIM, Road, World, WorldModel};
