@@ -427,3 +427,18 @@ fn ctrl_c_stops_an_experiment_and_its_teachers() {
     assert!(end.elapsed < Duration::from_secs(8), "{:?}", end.elapsed);
     experiment_groups_gone(&dir);
 }
+
+/// A teacher that exits at once closes its output a moment before its exit status is known: the
+/// error names the status every time, not sometimes "closed its output" (seen in CI).
+#[test]
+fn a_teacher_that_exits_at_once_is_reported_with_its_status_every_time() {
+    for i in 0..20 {
+        let out = run(&["oracle", "--teacher", "exec:exit 1", "--queries", "3"]);
+        assert_eq!(out.status.code(), Some(2), "{i}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(
+            err.contains("the teacher exited with status 1"),
+            "run {i}: {err}"
+        );
+    }
+}

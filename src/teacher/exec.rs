@@ -234,7 +234,12 @@ impl ExecTeacher {
     pub fn send(&mut self, line: &str) -> Result<(), Silence> {
         self.drain()?;
         if let Some(gone) = self.gone() {
-            return Err(gone);
+            // Output closed, exit not yet seen: a teacher that exits at once closes its output
+            // a moment before its exit status is known; say how it went when that comes.
+            return Err(match gone {
+                Silence::Closed => self.wait_for_exit(EXIT_GRACE),
+                other => other,
+            });
         }
         let mut bytes = Vec::with_capacity(line.len() + 1);
         bytes.extend_from_slice(line.as_bytes());
