@@ -337,8 +337,7 @@ pub fn plan_drive_and_own(
     let search = robust_search(world, bounds, scenario, w, None, settings);
     let best = search.best;
     let on_road = world.keep_on_road;
-    let keeps_all = |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, u, on_road);
-    if !world.has_limits() || keeps_all(&best.0) {
+    if !world.has_limits() || keeps_limits(world, scenario, &best.0, on_road) {
         return (best.0, best.0);
     }
     // The screened results, and the starts themselves (a start that brakes may keep clear where

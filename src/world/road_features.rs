@@ -106,7 +106,7 @@ pub enum Roughness {
     /// rough as the turning and braking it adds up to, however it is spread over the steps, and
     /// small corrections count. Measured (docs/results.md, "Roughness as the turning added up"):
     /// with the squared change, a simulated rider who counts turns and speed changes was rated
-    /// 0.70 below its best possible; with this, 0.28.
+    /// 0.70 below its best possible; with this, 0.19 (seeds 1–10, 20 answers).
     #[default]
     Absolute,
     /// Journal formats 5 and earlier: the squared change z², which barely sees small
