@@ -137,6 +137,9 @@ impl Config {
         self.synthesis.acquisition = acquisition;
         self.synthesis.robust_starts = robust;
         self.oracle.method = method.name().into();
+        // The paper's world and the six-feature one print their relative reward every 10
+        // answers, as they always did; the road world's run measures it after the last.
+        self.oracle.relative_every = if name == "default" { 0 } else { 10 };
         Ok(())
     }
 

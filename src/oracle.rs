@@ -64,17 +64,14 @@ pub struct StepReport {
     pub information_bits: f64,
     /// The posterior predictive probability of the answer given, before it was added.
     pub answer_probability: f64,
-    /// Relative reward of the posterior mean after this answer, every
-    /// [`RELATIVE_EVERY`] queries and at the last (when the run measures it).
+    /// Relative reward of the posterior mean after this answer, when the run's
+    /// [`RelativeSchedule`] says so (at the last answer, at least).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relative_reward: Option<RelativeReward>,
     /// Both options touch the other car or leave the road (`world::geometry::touches_or_leaves`):
     /// a question between two bad drives. False for a query without trajectories.
     pub both_bad: bool,
 }
-
-/// Relative reward is measured after every this many answers, and after the last.
-pub const RELATIVE_EVERY: usize = 10;
 
 /// When a run measures relative reward: after every `every` answers (none if 0), after the last,
 /// and after each answer count in `also_at` (an experiment's checkpoints).

@@ -56,6 +56,8 @@ pub struct OracleOverrides {
     pub method: Option<String>,
     pub teacher: Option<String>,
     pub teacher_args: TeacherArgs,
+    /// `oracle --relative-every`.
+    pub relative_every: Option<usize>,
 }
 
 /// Load the config (file or defaults) and check it, write the flags into it, and check the
@@ -112,6 +114,10 @@ pub fn resolve(
     if let Some(t) = teacher.teacher_timeout {
         cfg.oracle.teacher_timeout_s = t;
         flags.push(("oracle.teacher_timeout_s", "--teacher-timeout"));
+    }
+    if let Some(n) = oracle.relative_every {
+        cfg.oracle.relative_every = n;
+        flags.push(("oracle.relative_every", "--relative-every"));
     }
     if let Some(w) = &teacher.w_true {
         cfg.oracle.w_true = weights_arg("--w-true", w, &cfg.world.model)?;

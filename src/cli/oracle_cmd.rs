@@ -33,6 +33,12 @@ pub struct OracleArgs {
     teacher: Option<String>,
     #[command(flatten)]
     teacher_args: TeacherArgs,
+    /// Measure the relative reward (`rel`, `rel_prior`) after every N answers as well as after
+    /// the last (0: the last only; each measurement plans the estimate in every scenario)
+    /// (default: config oracle.relative_every, which ships as 0; `--preset paper` and `road-6`
+    /// use 10).
+    #[arg(long, value_name = "N")]
+    relative_every: Option<usize>,
     /// One JSON object per line instead of text.
     #[arg(long)]
     json: bool,
@@ -160,6 +166,10 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         Some(path) => resume(path)?,
         None => start_new(args)?,
     };
+    if let Some(n) = args.relative_every {
+        // What is measured, not what is asked: a resumed run may measure differently.
+        run.cfg.oracle.relative_every = n;
+    }
     let mut teaching = start_teaching(&run.cfg, &run.engine)?;
     let scenarios = builtin_scenarios();
     let relative = {
@@ -215,6 +225,7 @@ fn start_new(args: &OracleArgs) -> Result<RunStart, CliError> {
         method: args.method.clone(),
         teacher: args.teacher.clone(),
         teacher_args: args.teacher_args.clone(),
+        relative_every: args.relative_every,
     };
     let cfg = resolve(&args.engine, &overrides, false)?;
     let engine = Elicitation::new(cfg.engine.clone());
@@ -287,7 +298,7 @@ fn ask_queries(
         already_shown: run.pending.as_ref(),
         relative: Some(RelativeSchedule {
             reference: relative,
-            every: oracle::RELATIVE_EVERY,
+            every: run.cfg.oracle.relative_every,
             also_at: &[],
         }),
     };

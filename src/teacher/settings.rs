@@ -39,6 +39,11 @@ pub struct OracleSection {
     pub likert: bool,
     /// Seconds to wait for each reply of an external (`exec:`) teacher.
     pub teacher_timeout_s: f64,
+    /// `drivepref oracle` measures the relative reward after every this many answers as well
+    /// as after the last (0: after the last only). Each measurement plans the estimate in every
+    /// built-in scenario (about 70 ms in the road world), so a curve costs time: the road
+    /// world's default is 0; `--preset paper` and `road-6` measure every 10, as before.
+    pub relative_every: usize,
 }
 
 impl Default for OracleSection {
@@ -52,6 +57,7 @@ impl Default for OracleSection {
             seed: crate::rng::DEFAULT_SEED,
             likert: false,
             teacher_timeout_s: 30.0,
+            relative_every: 0,
         }
     }
 }
@@ -64,6 +70,8 @@ pub struct OracleConfig {
     pub queries: usize,
     pub likert: bool,
     pub teacher_timeout: Duration,
+    /// See [`OracleSection::relative_every`].
+    pub relative_every: usize,
 }
 
 /// The checked `[oracle]`: the run's settings, and the method and seed the engine takes.
@@ -95,6 +103,11 @@ impl OracleSection {
             ));
         }
         within("queries", self.queries as f64, ORACLE_QUERIES)?;
+        within(
+            "relative_every",
+            self.relative_every as f64,
+            ORACLE_QUERIES,
+        )?;
         Ok(OracleSettings {
             method,
             seed: self.seed,
@@ -104,6 +117,7 @@ impl OracleSection {
                 queries: self.queries,
                 likert: self.likert,
                 teacher_timeout,
+                relative_every: self.relative_every,
             },
         })
     }
