@@ -103,11 +103,7 @@ impl OracleSection {
             ));
         }
         within("queries", self.queries as f64, ORACLE_QUERIES)?;
-        within(
-            "relative_every",
-            self.relative_every as f64,
-            ORACLE_QUERIES,
-        )?;
+        within("relative_every", self.relative_every as f64, ORACLE_QUERIES)?;
         Ok(OracleSettings {
             method,
             seed: self.seed,
