@@ -57,6 +57,8 @@ fn out_of_range_settings_are_refused_with_file_line_and_key() {
         ("world", "roughness", "\"cubed\""),
         ("world", "keep_on_road", "\"yes\""),
         ("oracle", "queries", "99999999999999"),
+        ("oracle", "relative_every", "99999999999999"),
+        ("oracle", "relative_every", "-1"),
     ] {
         let cfg = config(section, key, value);
         refused(
