@@ -89,8 +89,10 @@ impl Config {
     /// everything else (world, oracle, TUI, synthesis limits) stays. Err names the presets.
     pub fn apply_preset(&mut self, name: &str) -> Result<(), String> {
         // The learner's settings a preset fixes: the world, the answer model, the sampler, the
-        // acquisition and the planning of synthesis starts.
-        let (model, posterior, acquisition, robust, method) = match name {
+        // acquisition and the planning of synthesis starts; and how often `oracle` measures the
+        // relative reward (the paper's world and road-6 every 10 answers, as they always did;
+        // the road world after the last).
+        let (model, posterior, acquisition, robust, method, relative_every) = match name {
             // The paper's exact method and world (Sec. IV–VI, and the original code's sampler
             // settings and single-start planning).
             "paper" => (
@@ -99,6 +101,7 @@ impl Config {
                 Acquisition::Volume.name().into(),
                 false,
                 Method::Active,
+                10,
             ),
             // drivepref's defaults: the road world and the best combination measured
             // (docs/results.md).
@@ -108,6 +111,7 @@ impl Config {
                 SynthesisSection::default().acquisition,
                 true,
                 Method::Plausible,
+                0,
             ),
             // The defaults of journal formats 2–4: the six-feature road world, its unit-ball
             // prior and active synthesis (to compare against, and what old journals ran).
@@ -120,6 +124,7 @@ impl Config {
                 SynthesisSection::default().acquisition,
                 true,
                 Method::Active,
+                10,
             ),
             _ => {
                 return Err(format!(
@@ -137,9 +142,7 @@ impl Config {
         self.synthesis.acquisition = acquisition;
         self.synthesis.robust_starts = robust;
         self.oracle.method = method.name().into();
-        // The paper's world and the six-feature one print their relative reward every 10
-        // answers, as they always did; the road world's run measures it after the last.
-        self.oracle.relative_every = if name == "default" { 0 } else { 10 };
+        self.oracle.relative_every = relative_every;
         Ok(())
     }
 

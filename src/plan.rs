@@ -23,7 +23,7 @@ use crate::optim::{self, maximize_in_box};
 use crate::reward::Weights;
 use crate::rng::{Purpose, Stream};
 use crate::world::features::reward;
-use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Scenario, World, lift, value};
+use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Scenario, State, World, lift, value};
 use nalgebra::{Const, U1};
 use num_dual::DualSVec64;
 use rayon::prelude::*;
@@ -337,7 +337,12 @@ pub fn plan_drive_and_own(
     let search = robust_search(world, bounds, scenario, w, None, settings);
     let best = search.best;
     let on_road = world.keep_on_road;
-    if !world.has_limits() || keeps_limits(world, scenario, &best.0, on_road) {
+    if !world.has_limits() {
+        return (best.0, best.0);
+    }
+    // The other car drives the same whatever your car does: rolled out once.
+    let other = scenario.other_trajectory(world);
+    if keeps_limits(world, scenario, &other.states, &best.0, on_road) {
         return (best.0, best.0);
     }
     // The screened results, and the starts themselves (a start that brakes may keep clear where
@@ -356,7 +361,8 @@ pub fn plan_drive_and_own(
     // Every limit first; then contact alone (where no drive found keeps to the road).
     let tiers: &[bool] = if on_road { &[true, false] } else { &[false] };
     for &road in tiers {
-        let keeps = |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, u, road);
+        let keeps =
+            |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, &other.states, u, road);
         let mut clear: Vec<Plan> = pool.iter().copied().filter(|(u, _)| keeps(u)).collect();
         clear.sort_by(|a, b| b.1.total_cmp(&a.1));
         if let Some(s) = polish_best(world, bounds, scenario, w, &clear, None, settings, keeps) {
@@ -366,20 +372,23 @@ pub fn plan_drive_and_own(
     (best.0, best.0)
 }
 
-/// Whether your car driving `u` keeps clear of the other car and, with `on_road`, keeps its
-/// centre on the road (`world::geometry::touches_or_leaves`, the continuous motion).
+/// Whether your car driving `u` keeps clear of the other car (whose states are `other`) and,
+/// with `on_road`, keeps its centre on the road (as [`touches`] and
+/// `world::geometry::touches_or_leaves` see it: the continuous motion).
 fn keeps_limits(
     world: &World,
     scenario: &Scenario,
+    other: &[State<f64>],
     u: &[Control<f64>; HORIZON],
     on_road: bool,
 ) -> bool {
-    if !on_road {
-        return !touches(world, scenario, u);
-    }
     let human = scenario.human_trajectory(world, u);
-    let other = scenario.other_trajectory(world);
-    !crate::world::geometry::touches_or_leaves(&world.road, &human.states, &other.states)
+    if on_road {
+        !crate::world::geometry::touches_or_leaves(&world.road, &human.states, other)
+    } else {
+        let touching = crate::world::geometry::min_gap(&human.states, other) <= 0.0;
+        !touching
+    }
 }
 
 #[cfg(test)]
@@ -477,7 +486,7 @@ mod tests {
                 let s = &sc.scenario;
                 let robust = plan_robust(&world, &bounds, s, w, None, &settings);
                 let drive = plan_drive(&world, &bounds, s, w, &settings);
-                if keeps_limits(&world, s, &robust, true) {
+                if keeps_limits(&world, s, &s.other_trajectory(&world).states, &robust, true) {
                     // A best trajectory that keeps clear and on the road is driven as it is.
                     assert_eq!(drive, robust, "{}", sc.name);
                     continue;
@@ -527,12 +536,15 @@ mod tests {
         ];
         let own = plan_robust(&world, &bounds, s, &w, None, &settings);
         assert!(
-            !keeps_limits(&world, s, &own, true),
+            !keeps_limits(&world, s, &s.other_trajectory(&world).states, &own, true),
             "its own plan leaves the road"
         );
         assert!(!touches(&world, s, &own));
         let drive = plan_drive(&world, &bounds, s, &w, &settings);
-        assert!(keeps_limits(&world, s, &drive, true), "{drive:?}");
+        assert!(
+            keeps_limits(&world, s, &s.other_trajectory(&world).states, &drive, true),
+            "{drive:?}"
+        );
         assert!(reward_of(&world, s, &w, &drive) < reward_of(&world, s, &w, &own));
         let contact_only = World {
             keep_on_road: false,

@@ -48,24 +48,36 @@ fn prints_one_line_per_query_and_the_final_line() {
     assert_eq!(fields.len(), 11, "{last}");
     assert!(fields[8].starts_with("both_bad=0."), "{last}");
     // The road world measures the relative reward after the last answer only.
-    let measured: Vec<usize> = (0..6).filter(|&k| lines[k].contains(" rel=")).collect();
-    assert_eq!(measured, vec![5], "{out}");
+    assert_eq!(measured_at(&out), vec![5], "{out}");
+}
+
+/// The query lines (0-based) of an oracle run's text output that carry the relative reward.
+fn measured_at(out: &str) -> Vec<usize> {
+    out.lines()
+        .take_while(|l| l.starts_with("query"))
+        .enumerate()
+        .filter(|(_, l)| l.contains(" rel="))
+        .map(|(k, _)| k)
+        .collect()
 }
 
 #[test]
 fn relative_every_measures_the_curve_and_the_paper_preset_every_10() {
-    let o = run(&["oracle", "--queries", "6", "--relative-every", "2"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
-    let lines: Vec<&str> = out.lines().collect();
-    let measured: Vec<usize> = (0..6).filter(|&k| lines[k].contains(" rel=")).collect();
-    assert_eq!(measured, vec![1, 3, 5], "{out}");
-    let o = run(&["oracle", "--queries", "12", "--preset", "paper"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
-    let lines: Vec<&str> = out.lines().collect();
-    let measured: Vec<usize> = (0..12).filter(|&k| lines[k].contains(" rel=")).collect();
-    assert_eq!(measured, vec![9, 11], "{out}");
+    for (args, expected) in [
+        (
+            &["oracle", "--queries", "6", "--relative-every", "2"][..],
+            vec![1, 3, 5],
+        ),
+        (
+            &["oracle", "--queries", "12", "--preset", "paper"][..],
+            vec![9, 11],
+        ),
+    ] {
+        let o = run(args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = stdout(&o);
+        assert_eq!(measured_at(&out), expected, "{out}");
+    }
 }
 
 #[test]

@@ -163,13 +163,16 @@ struct RunStart {
 
 pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
     let mut run = match &args.resume {
-        Some(path) => resume(path)?,
+        Some(path) => {
+            let mut r = resume(path)?;
+            if let Some(n) = args.relative_every {
+                // What is measured, not what is asked: a resumed run may measure differently.
+                r.cfg.oracle.relative_every = n;
+            }
+            r
+        }
         None => start_new(args)?,
     };
-    if let Some(n) = args.relative_every {
-        // What is measured, not what is asked: a resumed run may measure differently.
-        run.cfg.oracle.relative_every = n;
-    }
     let mut teaching = start_teaching(&run.cfg, &run.engine)?;
     let scenarios = builtin_scenarios();
     let relative = {
