@@ -164,7 +164,8 @@ impl Config {
     /// its header's config leaves out meant then. Format 1 (before the road world, git
     /// cacb60b^): the paper's world and w_true, single-start planning, the logistic model with
     /// β = 30 and a 10 % lapse. Formats 2–4: the road-6 w_true; formats ≤ 4: one chain; formats
-    /// ≤ 5: the squared roughness, and planned drives kept off the other car only.
+    /// ≤ 5: the squared roughness, and planned drives kept off the other car only; formats ≤ 6: a
+    /// prior of five signs.
     pub fn defaults_of_format(format: u32) -> Config {
         let mut cfg = Config::default();
         if format < 2 {
@@ -185,6 +186,10 @@ impl Config {
             // limit of the drive planned for a reward (no `keep_on_road` key).
             cfg.world.roughness = Roughness::Squared.name().into();
             cfg.world.keep_on_road = false;
+        }
+        if format < 7 {
+            // The five undisputed signs until format 7 (no `shape_signs` key).
+            cfg.world.shape_signs = false;
         }
         cfg
     }

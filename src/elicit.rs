@@ -192,7 +192,7 @@ impl Elicitation {
         Elicitation {
             sampler: AdaptiveMetropolis::new(config.sampler),
             posterior: Posterior::prior(config.model, config.world.feature_count())
-                .with_signs(config.world.model.weight_signs()),
+                .with_signs(config.world.prior_signs()),
             config,
             generator,
             samples: Samples {
@@ -341,5 +341,55 @@ mod tests {
         paper.apply_preset("paper").expect("preset");
         let paper = paper.validate("defaults", "").expect("valid");
         assert_eq!(paper.engine, EngineConfig::paper());
+    }
+
+    /// The road world's prior knows seven signs (format 7), five without `shape_signs`; every
+    /// posterior sample keeps them after answers that pull against them (a teacher who likes
+    /// stopping and top speed both, straddling lane lines).
+    #[test]
+    fn the_posterior_keeps_the_prior_signs() {
+        let road = crate::world::World::road();
+        let seven = [-1, 1, 0, 1, -1, -1, 0, 0, -1, 1];
+        assert_eq!(road.prior_signs()[..10], seven);
+        let five = crate::world::World {
+            shape_signs: false,
+            ..road.clone()
+        };
+        assert_eq!(
+            five.prior_signs()[..10],
+            crate::world::road_features::WEIGHT_SIGNS
+        );
+        for model in [
+            crate::world::WorldModel::Paper,
+            crate::world::WorldModel::RoadSix,
+        ] {
+            let w = crate::world::World {
+                model,
+                ..road.clone()
+            };
+            assert!(w.prior_signs().iter().all(|&s| s == 0), "{model:?}");
+        }
+        let contrary =
+            crate::reward::normalized(&[0.0, -0.6, 0.0, 0.0, 0.0, 0.8, 0.0, 0.0, 0.0, 0.0])
+                .expect("unit");
+        let mut e = Elicitation::new(EngineConfig {
+            seed: 4,
+            ..EngineConfig::default()
+        });
+        for _ in 0..6 {
+            let q = e.next_query().clone();
+            let a = if crate::reward::dot(&contrary, &q.psi) >= 0.0 {
+                Answer::A
+            } else {
+                Answer::B
+            };
+            e.answer(a);
+        }
+        let signs = road.prior_signs();
+        for w in &e.samples().w {
+            assert!(crate::reward::allowed_by(&signs, w), "{w:?}");
+        }
+        let mean = e.samples().mean();
+        assert!(mean[1] >= 0.0 && mean[5] <= 0.0, "{mean:?}");
     }
 }

@@ -59,7 +59,10 @@ pub struct RelativeReward {
 pub const PRIOR_DRAWS: usize = 32;
 
 /// R̄ per scenario: the mean of R_true over the plans for [`PRIOR_DRAWS`] fixed unit directions
-/// drawn uniformly (the prior is uniform on the ball; a plan depends on w's direction only).
+/// drawn uniformly (the prior is uniform on the ball; a plan depends on w's direction only), in
+/// the road world with the signs no driver disputes
+/// ([`crate::reward::undisputed_direction_of`]): a fixed zero, which `world.shape_signs` does
+/// not move, so r_prior compares across journal formats 5–7.
 /// Planned by `plan::plan_quick` (five starts), in parallel: the robust planner for all 320
 /// would add a second to every run; a reward drawn at random is not worth its many starts.
 fn prior_means(
@@ -72,7 +75,7 @@ fn prior_means(
     use rayon::prelude::*;
     let mut rng = crate::rng::Stream::new(0, crate::rng::Purpose::Planner, 7);
     let draws: Vec<Weights> = (0..PRIOR_DRAWS)
-        .map(|_| crate::reward::prior_direction_of(world, &mut rng))
+        .map(|_| crate::reward::undisputed_direction_of(world, &mut rng))
         .collect();
     scenarios
         .par_iter()
@@ -294,7 +297,7 @@ mod tests {
         let mut rng = crate::rng::Stream::new(5, crate::rng::Purpose::Run, 0);
         let guesses: Vec<f64> = (0..8)
             .filter_map(|_| {
-                let g = crate::reward::prior_direction_of(&world, &mut rng);
+                let g = crate::reward::undisputed_direction_of(&world, &mut rng);
                 reference.score(&g).prior_mean
             })
             .collect();

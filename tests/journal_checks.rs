@@ -574,6 +574,36 @@ fn an_older_description_of_a_built_in_scenario_still_verifies() {
     assert_eq!((verify, export), (Some(0), Some(0)), "{first}");
 }
 
+/// A format 6 journal's prior knew five signs: it verifies as it was written, and the same lines
+/// labelled format 7 (whose prior also knows lanes ≥ 0 and speed deviation ≤ 0) do not.
+#[test]
+fn a_format_6_journal_verifies_with_the_prior_of_its_day() {
+    let dir = temp_dir("journal-format6-signs");
+    let text: Vec<String> = std::fs::read_to_string("docs/examples/s-format6.jsonl")
+        .expect("docs journal")
+        .lines()
+        .map(str::to_string)
+        .collect();
+    assert!(text[0].contains("\"format\":6"), "{}", text[0]);
+    assert!(!text[0].contains("shape_signs"), "{}", text[0]);
+    let as_written = write(&dir, "f6.jsonl", &text);
+    let ok = run(&["replay", "--verify", &as_written]);
+    assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
+    let mut relabelled = text.clone();
+    relabelled[0] = edit(&text[0], |v| v["format"] = 7.into());
+    let path = write(&dir, "f7.jsonl", &relabelled);
+    let bad = run(&["replay", "--verify", &path]);
+    assert!(!bad.status.success(), "{}", stdout(&bad));
+    // Naming the old prior in a format 7 header makes it verify again.
+    relabelled[0] = edit(&text[0], |v| {
+        v["format"] = 7.into();
+        v["config"]["world"]["shape_signs"] = false.into();
+    });
+    let path = write(&dir, "f7-five-signs.jsonl", &relabelled);
+    let ok = run(&["replay", "--verify", &path]);
+    assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
+}
+
 /// A format 5 journal drove the squared roughness: it verifies as it was written, and the same
 /// lines labelled format 6 (whose default is the absolute change) do not, so the format decides.
 #[test]

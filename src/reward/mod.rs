@@ -71,10 +71,24 @@ pub fn allowed_by(signs: &[i8; W_DIM], w: &Weights) -> bool {
 }
 
 /// A reward direction drawn from `world`'s prior: [`prior_direction`] in its feature count, each
-/// entry of a sign its [`crate::world::WorldModel::weight_signs`] forbid flipped (uniform on the
-/// part of the sphere the signs allow; the same draws as [`prior_direction`] where none are
-/// required).
+/// entry of a sign its [`crate::world::World::prior_signs`] forbid flipped (uniform on the part
+/// of the sphere the signs allow; the same draws as [`prior_direction`] where none are
+/// required). The plausible method's library draws its rewards so.
 pub fn prior_direction_of(world: &crate::world::World, rng: &mut crate::rng::Stream) -> Weights {
+    fold_signs(
+        &prior_direction(world.feature_count(), rng),
+        &world.prior_signs(),
+    )
+}
+
+/// A reward direction drawn with the signs no driver disputes alone
+/// ([`crate::world::WorldModel::weight_signs`], the road world's prior of journal formats 5–6):
+/// the fixed references that must not move with a setting of the prior, relative reward's R̄
+/// and the personas' ceiling search starts.
+pub fn undisputed_direction_of(
+    world: &crate::world::World,
+    rng: &mut crate::rng::Stream,
+) -> Weights {
     fold_signs(
         &prior_direction(world.feature_count(), rng),
         &world.model.weight_signs(),

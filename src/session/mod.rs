@@ -34,7 +34,9 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// (`world.roughness = "absolute"`), and the drive planned for a reward keeps to the road as a
 /// hard limit (`world.keep_on_road`); a format 5 journal is read with the squared change and
 /// contact alone, as it drove.
-pub const FORMAT_VERSION: u32 = 6;
+/// 7: the road world's prior also knows lanes ≥ 0 and speed deviation ≤ 0
+/// (`world.shape_signs`); a format 6 journal is read with the five signs of its day.
+pub const FORMAT_VERSION: u32 = 7;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

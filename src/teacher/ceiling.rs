@@ -90,7 +90,7 @@ pub fn ceiling(
     }
     let settings = crate::query::SynthesisConfig::default().planner;
     for _ in 0..PLANNED_STARTS {
-        let w = crate::reward::prior_direction_of(world, &mut rng);
+        let w = crate::reward::undisputed_direction_of(world, &mut rng);
         starts.push(crate::plan::plan_quick(
             world,
             bounds,

@@ -69,6 +69,9 @@ pub struct World {
     /// road as a hard limit, as it keeps it off the other car (`world.keep_on_road`, journal
     /// format 6 on; [`crate::plan::plan_drive`]). No effect in the paper's world.
     pub keep_on_road: bool,
+    /// Whether the road world's prior also knows [`road_features::SHAPE_SIGNS`]
+    /// (`world.shape_signs`, journal format 7 on). No effect in `paper` and `road-6`.
+    pub shape_signs: bool,
 }
 
 impl Default for World {
@@ -81,6 +84,7 @@ impl Default for World {
             road: Road::default(),
             roughness: road_features::Roughness::default(),
             keep_on_road: true,
+            shape_signs: true,
         }
     }
 }
@@ -112,6 +116,22 @@ impl World {
     /// The features' short names (file keys).
     pub fn feature_keys(&self) -> &'static [&'static str] {
         self.model.feature_keys()
+    }
+
+    /// The sign each weight must have under the posterior's prior (+1: ≥ 0, −1: ≤ 0, 0: either):
+    /// the model's [`WorldModel::weight_signs`], and in the road world with `shape_signs` also
+    /// [`road_features::SHAPE_SIGNS`]. The plausible method's library draws its rewards here too.
+    pub fn prior_signs(&self) -> [i8; FEATURE_DIM] {
+        let mut signs = self.model.weight_signs();
+        if self.shape_signs && self.model == WorldModel::Road {
+            let shape = pad_signs(&road_features::SHAPE_SIGNS);
+            for (s, &x) in signs.iter_mut().zip(&shape) {
+                if x != 0 {
+                    *s = x;
+                }
+            }
+        }
+        signs
     }
 
     /// Whether the world has limits beyond the box of its variables (the road world's

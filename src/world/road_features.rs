@@ -78,6 +78,15 @@ pub const ROAD_FEATURE_KEYS: [&str; ROAD_FEATURES] = [
 /// (≤ 0) or a smaller gap to the other car (≥ 0). 0: either sign (lanes, speeds, lane choice).
 pub const WEIGHT_SIGNS: [i8; ROAD_FEATURES] = [-1, 0, 0, 1, -1, 0, 0, 0, -1, 1];
 
+/// Two more signs the road world's prior knows from journal format 7 (`world.shape_signs`), of
+/// a taste's shape rather than its content: lanes ≥ 0 (nobody prefers straddling a lane line to
+/// a lane's centre; *which* lane stays free: left and right lane) and speed deviation ≤ 0 (a
+/// liking of speed has one peak: with the speed weight it lies at 0.5 + w_speed / (8·|w_dev|),
+/// so slow, moderate and fast tastes are all allowed, but not one that likes stopping and top
+/// speed both more than the middle). Measured on the personas, seeds 1–20: mean regret
+/// 0.38 → 0.31 (docs/results.md).
+pub const SHAPE_SIGNS: [i8; ROAD_FEATURES] = [0, 1, 0, 0, 0, -1, 0, 0, 0, 0];
+
 /// Car length (road units): the original's sprite length (visual.py `CAR_SCALE`).
 pub const CAR_LENGTH: f64 = 0.15;
 /// Car width: not defined by the paper; half the length (drivepref's choice, drawn the same).
