@@ -165,7 +165,7 @@ impl Config {
     /// cacb60b^): the paper's world and w_true, single-start planning, the logistic model with
     /// β = 30 and a 10 % lapse. Formats 2–4: the road-6 w_true; formats ≤ 4: one chain; formats
     /// ≤ 5: the squared roughness, and planned drives kept off the other car only; formats ≤ 6: a
-    /// prior of five signs.
+    /// prior of five signs, and the drive kept on the road by its centre.
     pub fn defaults_of_format(format: u32) -> Config {
         let mut cfg = Config::default();
         if format < 2 {
@@ -188,8 +188,10 @@ impl Config {
             cfg.world.keep_on_road = false;
         }
         if format < 7 {
-            // The five undisputed signs until format 7 (no `shape_signs` key).
+            // The five undisputed signs until format 7 (no `shape_signs` key), and the drive
+            // kept on the road by its centre alone (no `keep_body_on_road` key).
             cfg.world.shape_signs = false;
+            cfg.world.keep_body_on_road = false;
         }
         cfg
     }

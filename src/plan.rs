@@ -336,13 +336,18 @@ pub fn plan_drive_and_own(
 ) -> ([Control<f64>; HORIZON], [Control<f64>; HORIZON]) {
     let search = robust_search(world, bounds, scenario, w, None, settings);
     let best = search.best;
-    let on_road = world.keep_on_road;
     if !world.has_limits() {
         return (best.0, best.0);
     }
+    // Strictest first: each tier is tried where no drive found keeps the one before.
+    let tiers: &[Limit] = match (world.keep_on_road, world.keep_body_on_road) {
+        (true, true) => &[Limit::Body, Limit::Centre, Limit::Contact],
+        (true, false) => &[Limit::Centre, Limit::Contact],
+        (false, _) => &[Limit::Contact],
+    };
     // The other car drives the same whatever your car does: rolled out once.
     let other = scenario.other_trajectory(world);
-    if keeps_limits(world, scenario, &other.states, &best.0, on_road) {
+    if keeps_limits(world, scenario, &other.states, &best.0, tiers[0]) {
         return (best.0, best.0);
     }
     // The screened results, and the starts themselves (a start that brakes may keep clear where
@@ -358,11 +363,11 @@ pub fn plan_drive_and_own(
                 .map(|u| (*u, reward_of(world, scenario, w, u))),
         )
         .collect();
-    // Every limit first; then contact alone (where no drive found keeps to the road).
-    let tiers: &[bool] = if on_road { &[true, false] } else { &[false] };
-    for &road in tiers {
+    // Every limit first; then the centre on the road (where no drive found keeps the whole body
+    // on it); then contact alone (where none keeps to the road).
+    for &limit in tiers {
         let keeps =
-            |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, &other.states, u, road);
+            |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, &other.states, u, limit);
         let mut clear: Vec<Plan> = pool.iter().copied().filter(|(u, _)| keeps(u)).collect();
         clear.sort_by(|a, b| b.1.total_cmp(&a.1));
         if let Some(s) = polish_best(world, bounds, scenario, w, &clear, None, settings, keeps) {
@@ -372,22 +377,40 @@ pub fn plan_drive_and_own(
     (best.0, best.0)
 }
 
-/// Whether your car driving `u` keeps clear of the other car (whose states are `other`) and,
-/// with `on_road`, keeps its centre on the road (as [`touches`] and
-/// `world::geometry::touches_or_leaves` see it: the continuous motion).
+/// What a drive the car drives must keep, strictest first ([`plan_drive`]'s tiers).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Limit {
+    /// Clear of the other car, and your car's whole body within the painted road edges
+    /// (`World::keep_body_on_road`, journal format 7 on: the picture's `() over edge`).
+    Body,
+    /// Clear of the other car, and your car's centre on the road (`World::keep_on_road`).
+    Centre,
+    /// Clear of the other car.
+    Contact,
+}
+
+/// Whether your car driving `u` keeps `limit`, the other car's states being `other` (as
+/// [`touches`] and `world::geometry` see it: over the continuous motion).
 fn keeps_limits(
     world: &World,
     scenario: &Scenario,
     other: &[State<f64>],
     u: &[Control<f64>; HORIZON],
-    on_road: bool,
+    limit: Limit,
 ) -> bool {
+    use crate::world::geometry::{body_leaves, min_gap, touches_or_leaves};
     let human = scenario.human_trajectory(world, u);
-    if on_road {
-        !crate::world::geometry::touches_or_leaves(&world.road, &human.states, other)
-    } else {
-        let touching = crate::world::geometry::min_gap(&human.states, other) <= 0.0;
-        !touching
+    match limit {
+        Limit::Body => {
+            !touches_or_leaves(&world.road, &human.states, other)
+                && !body_leaves(&world.road, &human.states)
+        }
+        Limit::Centre => !touches_or_leaves(&world.road, &human.states, other),
+        Limit::Contact => {
+            // As `touches` reads it (a NaN gap is not contact).
+            let touching = min_gap(&human.states, other) <= 0.0;
+            !touching
+        }
     }
 }
 
@@ -486,13 +509,15 @@ mod tests {
                 let s = &sc.scenario;
                 let robust = plan_robust(&world, &bounds, s, w, None, &settings);
                 let drive = plan_drive(&world, &bounds, s, w, &settings);
-                if keeps_limits(&world, s, &s.other_trajectory(&world).states, &robust, true) {
+                let other = s.other_trajectory(&world);
+                if keeps_limits(&world, s, &other.states, &robust, Limit::Body) {
                     // A best trajectory that keeps clear and on the road is driven as it is.
                     assert_eq!(drive, robust, "{}", sc.name);
                     continue;
                 }
                 if !touches(&world, s, &robust) {
-                    // It leaves the road: the drive keeps clear, and no better than the best.
+                    // It leaves the road (or its body crosses the edge): the drive keeps clear,
+                    // and no better than the best.
                     assert!(!touches(&world, s, &drive), "{} {w:?}", sc.name);
                     assert!(
                         reward_of(&world, s, w, &drive) <= reward_of(&world, s, w, &robust) + 1e-9
@@ -536,13 +561,25 @@ mod tests {
         ];
         let own = plan_robust(&world, &bounds, s, &w, None, &settings);
         assert!(
-            !keeps_limits(&world, s, &s.other_trajectory(&world).states, &own, true),
+            !keeps_limits(
+                &world,
+                s,
+                &s.other_trajectory(&world).states,
+                &own,
+                Limit::Centre
+            ),
             "its own plan leaves the road"
         );
         assert!(!touches(&world, s, &own));
         let drive = plan_drive(&world, &bounds, s, &w, &settings);
         assert!(
-            keeps_limits(&world, s, &s.other_trajectory(&world).states, &drive, true),
+            keeps_limits(
+                &world,
+                s,
+                &s.other_trajectory(&world).states,
+                &drive,
+                Limit::Centre
+            ),
             "{drive:?}"
         );
         assert!(reward_of(&world, s, &w, &drive) < reward_of(&world, s, &w, &own));
@@ -551,5 +588,45 @@ mod tests {
             ..world.clone()
         };
         assert_eq!(plan_drive(&contact_only, &bounds, s, &w, &settings), own);
+    }
+
+    /// A person's learned reward (ten answers for "the middle lane, moderate, well clear", seed
+    /// 61) drives along `drift-to-edge`'s right edge with the body over it when only the centre
+    /// must stay on the road (format 6); from format 7 it steers back where a drive found does.
+    #[test]
+    fn the_car_keeps_its_body_on_the_road() {
+        let world = World::road();
+        let bounds = world.bounds();
+        let settings = crate::query::SynthesisConfig::default().planner;
+        let sc = crate::world::scenario_file::builtin_scenarios()
+            .into_iter()
+            .find(|s| s.name == "drift-to-edge")
+            .expect("drift-to-edge");
+        let s = &sc.scenario;
+        let w: Weights = [
+            -0.278, 0.214, -0.172, 0.187, -0.429, -0.368, -0.140, -0.348, -0.126, 0.127,
+        ];
+        let over = |u: &[Control<f64>; HORIZON]| {
+            crate::world::geometry::body_leaves(&world.road, &s.human_trajectory(&world, u).states)
+        };
+        let centre_only = World {
+            keep_body_on_road: false,
+            ..world.clone()
+        };
+        let by_centre = plan_drive(&centre_only, &bounds, s, &w, &settings);
+        assert!(over(&by_centre), "the centre-only drive crosses the edge");
+        assert!(!touches_or_leaves_road(&world, s, &by_centre));
+        let drive = plan_drive(&world, &bounds, s, &w, &settings);
+        assert!(!over(&drive), "{drive:?}");
+        assert!(!touches_or_leaves_road(&world, s, &drive));
+        assert!(reward_of(&world, s, &w, &drive) < reward_of(&world, s, &w, &by_centre));
+    }
+
+    fn touches_or_leaves_road(world: &World, s: &Scenario, u: &[Control<f64>; HORIZON]) -> bool {
+        crate::world::geometry::touches_or_leaves(
+            &world.road,
+            &s.human_trajectory(world, u).states,
+            &s.other_trajectory(world).states,
+        )
     }
 }

@@ -57,6 +57,7 @@ fn out_of_range_settings_are_refused_with_file_line_and_key() {
         ("world", "roughness", "\"cubed\""),
         ("world", "keep_on_road", "\"yes\""),
         ("world", "shape_signs", "\"yes\""),
+        ("world", "keep_body_on_road", "1"),
         ("oracle", "queries", "99999999999999"),
         ("oracle", "relative_every", "99999999999999"),
         ("oracle", "relative_every", "-1"),

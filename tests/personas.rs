@@ -17,8 +17,11 @@ fn personas_rate_the_learned_reward_best() {
         "persona:cautious,persona:sporty,persona:lane-keeper",
         "--methods",
         "active",
+        // Five runs: with three, the lane-keeper's ANOVA p was 0.005 in format 6 and 0.05 in
+        // format 7, whose perturbed drives also keep the body on the road (so they are rated
+        // higher); the ten runs of docs/results.md give p < 1e-11.
         "--runs",
-        "3",
+        "5",
         "--queries",
         "20",
         "--checkpoints",
@@ -42,7 +45,7 @@ fn personas_rate_the_learned_reward_best() {
         };
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
         let (learned, slight, large) = (ratings("w*"), ratings("w1"), ratings("w2"));
-        assert_eq!(learned.len(), 30, "{persona}: 3 runs × 10 scenarios");
+        assert_eq!(learned.len(), 50, "{persona}: 5 runs × 10 scenarios");
         assert!(
             mean(&learned) > mean(&slight) && mean(&learned) > mean(&large),
             "{persona}: w* {} w1 {} w2 {}",
@@ -78,7 +81,7 @@ fn personas_rate_the_learned_reward_best() {
             .expect("p");
         assert!(p < 0.01, "{persona}: {row}");
         assert!(
-            cells[column("w* breaking a hard rule")].starts_with("0 of 30"),
+            cells[column("w* breaking a hard rule")].starts_with("0 of 50"),
             "{persona}: {row}"
         );
         // w* − w1 over the runs: a mean and its interval.

@@ -35,7 +35,9 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// hard limit (`world.keep_on_road`); a format 5 journal is read with the squared change and
 /// contact alone, as it drove.
 /// 7: the road world's prior also knows lanes ≥ 0 and speed deviation ≤ 0
-/// (`world.shape_signs`); a format 6 journal is read with the five signs of its day.
+/// (`world.shape_signs`), and the drive planned for a reward keeps your car's whole body on the
+/// road where it can (`world.keep_body_on_road`); a format 6 journal is read with the five signs
+/// and the centre alone, as it drove.
 pub const FORMAT_VERSION: u32 = 7;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.

@@ -69,6 +69,10 @@ pub struct World {
     /// road as a hard limit, as it keeps it off the other car (`world.keep_on_road`, journal
     /// format 6 on; [`crate::plan::plan_drive`]). No effect in the paper's world.
     pub keep_on_road: bool,
+    /// Whether the drive planned for a reward in the road world keeps your car's whole body
+    /// within the painted road edges where some drive found does, before its centre alone
+    /// (`world.keep_body_on_road`, journal format 7 on; needs `keep_on_road`).
+    pub keep_body_on_road: bool,
     /// Whether the road world's prior also knows [`road_features::SHAPE_SIGNS`]
     /// (`world.shape_signs`, journal format 7 on). No effect in `paper` and `road-6`.
     pub shape_signs: bool,
@@ -84,6 +88,7 @@ impl Default for World {
             road: Road::default(),
             roughness: road_features::Roughness::default(),
             keep_on_road: true,
+            keep_body_on_road: true,
             shape_signs: true,
         }
     }

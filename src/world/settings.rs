@@ -67,6 +67,10 @@ pub struct WorldSection {
     /// clear of the other car (true from journal format 6; false before, when only contact was
     /// one). See [`World::keep_on_road`].
     pub keep_on_road: bool,
+    /// Whether that drive keeps your car's whole body within the painted edges (the picture's
+    /// `() over edge`) where some drive found does, before its centre alone (true from journal
+    /// format 7; false before). See [`World::keep_body_on_road`].
+    pub keep_body_on_road: bool,
     /// Whether the road world's prior also knows the signs of a taste's shape, lanes ≥ 0 and
     /// speed deviation ≤ 0 (true from journal format 7; false before, when it knew five signs).
     /// See [`World::shape_signs`].
@@ -82,6 +86,7 @@ impl Default for WorldSection {
             friction: d.friction,
             roughness: Roughness::default().name().into(),
             keep_on_road: true,
+            keep_body_on_road: true,
             shape_signs: true,
         }
     }
@@ -119,6 +124,7 @@ impl WorldSection {
             road: Road::default(),
             roughness,
             keep_on_road: self.keep_on_road,
+            keep_body_on_road: self.keep_body_on_road,
             shape_signs: self.shape_signs,
         })
     }
