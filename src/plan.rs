@@ -23,6 +23,7 @@ use crate::optim::{self, maximize_in_box};
 use crate::reward::Weights;
 use crate::rng::{Purpose, Stream};
 use crate::world::features::reward;
+use crate::world::geometry::motion;
 use crate::world::{Bounds, CONTROL_DIM, Control, HORIZON, Scenario, State, World, lift, value};
 use nalgebra::{Const, U1};
 use num_dual::DualSVec64;
@@ -345,9 +346,9 @@ pub fn plan_drive_and_own(
         (true, false) => &[Limit::Centre, Limit::Contact],
         (false, _) => &[Limit::Contact],
     };
-    // The other car drives the same whatever your car does: rolled out once.
-    let other = scenario.other_trajectory(world);
-    if keeps_limits(world, scenario, &other.states, &best.0, tiers[0]) {
+    // The other car drives the same whatever your car does: its motion sampled once.
+    let other = motion(&scenario.other_trajectory(world).states);
+    if keeps_limits(world, scenario, &other, &best.0, tiers[0]) {
         return (best.0, best.0);
     }
     // The screened results, and the starts themselves (a start that brakes may keep clear where
@@ -366,8 +367,7 @@ pub fn plan_drive_and_own(
     // Every limit first; then the centre on the road (where no drive found keeps the whole body
     // on it); then contact alone (where none keeps to the road).
     for &limit in tiers {
-        let keeps =
-            |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, &other.states, u, limit);
+        let keeps = |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, &other, u, limit);
         let mut clear: Vec<Plan> = pool.iter().copied().filter(|(u, _)| keeps(u)).collect();
         clear.sort_by(|a, b| b.1.total_cmp(&a.1));
         if let Some(s) = polish_best(world, bounds, scenario, w, &clear, None, settings, keeps) {
@@ -389,8 +389,11 @@ enum Limit {
     Contact,
 }
 
-/// Whether your car driving `u` keeps `limit`, the other car's states being `other` (as
-/// [`touches`] and `world::geometry` see it: over the continuous motion).
+/// Whether your car driving `u` keeps `limit`, the other car's motion being `other`
+/// (`world::geometry::motion` of its states): over the continuous motion, contact as
+/// [`touches`] reads it, the centre beyond a painted edge as `world::geometry::touches_or_leaves`
+/// reads it, the footprint beyond one by `world::geometry::beyond_painted_edge` (the picture's
+/// `() over edge`).
 fn keeps_limits(
     world: &World,
     scenario: &Scenario,
@@ -398,20 +401,17 @@ fn keeps_limits(
     u: &[Control<f64>; HORIZON],
     limit: Limit,
 ) -> bool {
-    use crate::world::geometry::{body_leaves, min_gap, touches_or_leaves};
-    let human = scenario.human_trajectory(world, u);
-    match limit {
-        Limit::Body => {
-            !touches_or_leaves(&world.road, &human.states, other)
-                && !body_leaves(&world.road, &human.states)
-        }
-        Limit::Centre => !touches_or_leaves(&world.road, &human.states, other),
-        Limit::Contact => {
-            // As `touches` reads it (a NaN gap is not contact).
-            let touching = min_gap(&human.states, other) <= 0.0;
-            !touching
-        }
-    }
+    use crate::world::geometry::{beyond_painted_edge, min_gap_along};
+    let human = motion(&scenario.human_trajectory(world, u).states);
+    // A NaN gap is not contact, as `touches` reads it.
+    let touching = min_gap_along(&human, other) <= 0.0;
+    let [lo, hi] = world.road.painted_edges();
+    let off_road = |s: &State<f64>| match limit {
+        Limit::Body => beyond_painted_edge(&world.road, s) > 0.0,
+        Limit::Centre => s[0] < lo || s[0] > hi,
+        Limit::Contact => false,
+    };
+    !touching && !human.iter().any(off_road)
 }
 
 #[cfg(test)]
@@ -509,8 +509,8 @@ mod tests {
                 let s = &sc.scenario;
                 let robust = plan_robust(&world, &bounds, s, w, None, &settings);
                 let drive = plan_drive(&world, &bounds, s, w, &settings);
-                let other = s.other_trajectory(&world);
-                if keeps_limits(&world, s, &other.states, &robust, Limit::Body) {
+                let other = motion(&s.other_trajectory(&world).states);
+                if keeps_limits(&world, s, &other, &robust, Limit::Body) {
                     // A best trajectory that keeps clear and on the road is driven as it is.
                     assert_eq!(drive, robust, "{}", sc.name);
                     continue;
@@ -542,6 +542,26 @@ mod tests {
         );
     }
 
+    /// The built-in `drift-to-edge` scenario: you start angled towards the right road edge.
+    fn drift_to_edge() -> Scenario {
+        crate::world::scenario_file::builtin_scenarios()
+            .into_iter()
+            .find(|s| s.name == "drift-to-edge")
+            .expect("drift-to-edge")
+            .scenario
+    }
+
+    /// [`keeps_limits`] with the other car's motion sampled here.
+    fn keeps(world: &World, s: &Scenario, u: &[Control<f64>; HORIZON], limit: Limit) -> bool {
+        keeps_limits(
+            world,
+            s,
+            &motion(&s.other_trajectory(world).states),
+            u,
+            limit,
+        )
+    }
+
     /// A learned reward (the active method's for the cautious persona, seed 3, 20 answers) that
     /// dislikes the outer lanes leaves the road in `drift-to-edge` rather than steer back into
     /// the right lane: the car keeps to the road where the world says so (format 6), and drives
@@ -551,37 +571,18 @@ mod tests {
         let world = World::road();
         let bounds = world.bounds();
         let settings = crate::query::SynthesisConfig::default().planner;
-        let sc = crate::world::scenario_file::builtin_scenarios()
-            .into_iter()
-            .find(|s| s.name == "drift-to-edge")
-            .expect("drift-to-edge");
-        let s = &sc.scenario;
+        let s = &drift_to_edge();
         let w: Weights = [
             -0.266, 0.113, -0.285, 0.196, -0.339, -0.444, -0.261, -0.347, -0.092, 0.178,
         ];
         let own = plan_robust(&world, &bounds, s, &w, None, &settings);
         assert!(
-            !keeps_limits(
-                &world,
-                s,
-                &s.other_trajectory(&world).states,
-                &own,
-                Limit::Centre
-            ),
+            !keeps(&world, s, &own, Limit::Centre),
             "its own plan leaves the road"
         );
         assert!(!touches(&world, s, &own));
         let drive = plan_drive(&world, &bounds, s, &w, &settings);
-        assert!(
-            keeps_limits(
-                &world,
-                s,
-                &s.other_trajectory(&world).states,
-                &drive,
-                Limit::Centre
-            ),
-            "{drive:?}"
-        );
+        assert!(keeps(&world, s, &drive, Limit::Centre), "{drive:?}");
         assert!(reward_of(&world, s, &w, &drive) < reward_of(&world, s, &w, &own));
         let contact_only = World {
             keep_on_road: false,
@@ -598,35 +599,22 @@ mod tests {
         let world = World::road();
         let bounds = world.bounds();
         let settings = crate::query::SynthesisConfig::default().planner;
-        let sc = crate::world::scenario_file::builtin_scenarios()
-            .into_iter()
-            .find(|s| s.name == "drift-to-edge")
-            .expect("drift-to-edge");
-        let s = &sc.scenario;
+        let s = &drift_to_edge();
         let w: Weights = [
             -0.278, 0.214, -0.172, 0.187, -0.429, -0.368, -0.140, -0.348, -0.126, 0.127,
         ];
-        let over = |u: &[Control<f64>; HORIZON]| {
-            crate::world::geometry::body_leaves(&world.road, &s.human_trajectory(&world, u).states)
-        };
         let centre_only = World {
             keep_body_on_road: false,
             ..world.clone()
         };
         let by_centre = plan_drive(&centre_only, &bounds, s, &w, &settings);
-        assert!(over(&by_centre), "the centre-only drive crosses the edge");
-        assert!(!touches_or_leaves_road(&world, s, &by_centre));
+        assert!(keeps(&world, s, &by_centre, Limit::Centre));
+        assert!(
+            !keeps(&world, s, &by_centre, Limit::Body),
+            "the centre-only drive crosses the edge"
+        );
         let drive = plan_drive(&world, &bounds, s, &w, &settings);
-        assert!(!over(&drive), "{drive:?}");
-        assert!(!touches_or_leaves_road(&world, s, &drive));
+        assert!(keeps(&world, s, &drive, Limit::Body), "{drive:?}");
         assert!(reward_of(&world, s, &w, &drive) < reward_of(&world, s, &w, &by_centre));
-    }
-
-    fn touches_or_leaves_road(world: &World, s: &Scenario, u: &[Control<f64>; HORIZON]) -> bool {
-        crate::world::geometry::touches_or_leaves(
-            &world.road,
-            &s.human_trajectory(world, u).states,
-            &s.other_trajectory(world).states,
-        )
     }
 }

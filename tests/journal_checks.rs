@@ -574,62 +574,52 @@ fn an_older_description_of_a_built_in_scenario_still_verifies() {
     assert_eq!((verify, export), (Some(0), Some(0)), "{first}");
 }
 
-/// A format 6 journal's prior knew five signs: it verifies as it was written, and the same lines
-/// labelled format 7 (whose prior also knows lanes ≥ 0 and speed deviation ≤ 0) do not.
-#[test]
-fn a_format_6_journal_verifies_with_the_prior_of_its_day() {
-    let dir = temp_dir("journal-format6-signs");
-    let text: Vec<String> = std::fs::read_to_string("docs/examples/s-format6.jsonl")
+/// The docs journal `docs/examples/s-format{old}.jsonl`, whose header has no `world.{key}`,
+/// verifies as it was written; labelled format `old + 1` (whose default of `key` differs) it does
+/// not, so the format decides; and naming the old `value` in that header verifies it again.
+fn the_format_decides(old: u32, key: &str, value: serde_json::Value) {
+    let new = old + 1;
+    let dir = temp_dir(&format!("journal-format{old}-{key}"));
+    let text: Vec<String> = std::fs::read_to_string(format!("docs/examples/s-format{old}.jsonl"))
         .expect("docs journal")
         .lines()
         .map(str::to_string)
         .collect();
-    assert!(text[0].contains("\"format\":6"), "{}", text[0]);
-    assert!(!text[0].contains("shape_signs"), "{}", text[0]);
-    let as_written = write(&dir, "f6.jsonl", &text);
+    assert!(
+        text[0].contains(&format!("\"format\":{old}")),
+        "{}",
+        text[0]
+    );
+    assert!(!text[0].contains(key), "{}", text[0]);
+    let as_written = write(&dir, &format!("f{old}.jsonl"), &text);
     let ok = run(&["replay", "--verify", &as_written]);
     assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
     let mut relabelled = text.clone();
-    relabelled[0] = edit(&text[0], |v| v["format"] = 7.into());
-    let path = write(&dir, "f7.jsonl", &relabelled);
+    relabelled[0] = edit(&text[0], |v| v["format"] = new.into());
+    let path = write(&dir, &format!("f{new}.jsonl"), &relabelled);
     let bad = run(&["replay", "--verify", &path]);
     assert!(!bad.status.success(), "{}", stdout(&bad));
-    // Naming the old prior in a format 7 header makes it verify again.
     relabelled[0] = edit(&text[0], |v| {
-        v["format"] = 7.into();
-        v["config"]["world"]["shape_signs"] = false.into();
+        v["format"] = new.into();
+        v["config"]["world"][key] = value.clone();
     });
-    let path = write(&dir, "f7-five-signs.jsonl", &relabelled);
+    let path = write(&dir, &format!("f{new}-old-{key}.jsonl"), &relabelled);
     let ok = run(&["replay", "--verify", &path]);
     assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
 }
 
+/// A format 6 journal's prior knew five signs: it verifies as it was written, and the same lines
+/// labelled format 7 (whose prior also knows lanes ≥ 0 and speed deviation ≤ 0) do not, until
+/// the header names `shape_signs = false`.
+#[test]
+fn a_format_6_journal_verifies_with_the_prior_of_its_day() {
+    the_format_decides(6, "shape_signs", false.into());
+}
+
 /// A format 5 journal drove the squared roughness: it verifies as it was written, and the same
-/// lines labelled format 6 (whose default is the absolute change) do not, so the format decides.
+/// lines labelled format 6 (whose default is the absolute change) do not, until the header names
+/// `roughness = "squared"`.
 #[test]
 fn a_format_5_journal_verifies_with_the_roughness_of_its_day() {
-    let dir = temp_dir("journal-format5-roughness");
-    let text: Vec<String> = std::fs::read_to_string("docs/examples/s-format5.jsonl")
-        .expect("docs journal")
-        .lines()
-        .map(str::to_string)
-        .collect();
-    assert!(text[0].contains("\"format\":5"), "{}", text[0]);
-    assert!(!text[0].contains("roughness"), "{}", text[0]);
-    let as_written = write(&dir, "f5.jsonl", &text);
-    let ok = run(&["replay", "--verify", &as_written]);
-    assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
-    let mut relabelled = text.clone();
-    relabelled[0] = edit(&text[0], |v| v["format"] = 6.into());
-    let path = write(&dir, "f6.jsonl", &relabelled);
-    let bad = run(&["replay", "--verify", &path]);
-    assert!(!bad.status.success(), "{}", stdout(&bad));
-    // Naming the old roughness in a format 6 header makes it verify again.
-    relabelled[0] = edit(&text[0], |v| {
-        v["format"] = 6.into();
-        v["config"]["world"]["roughness"] = "squared".into();
-    });
-    let path = write(&dir, "f6-squared.jsonl", &relabelled);
-    let ok = run(&["replay", "--verify", &path]);
-    assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
+    the_format_decides(5, "roughness", "squared".into());
 }

@@ -75,10 +75,8 @@ pub fn allowed_by(signs: &[i8; W_DIM], w: &Weights) -> bool {
 /// of the sphere the signs allow; the same draws as [`prior_direction`] where none are
 /// required). The plausible method's library draws its rewards so.
 pub fn prior_direction_of(world: &crate::world::World, rng: &mut crate::rng::Stream) -> Weights {
-    fold_signs(
-        &prior_direction(world.feature_count(), rng),
-        &world.prior_signs(),
-    )
+    // The prior's signs include the undisputed ones, and folding is per entry: the same draw.
+    fold_signs(&undisputed_direction_of(world, rng), &world.prior_signs())
 }
 
 /// A reward direction drawn with the signs no driver disputes alone

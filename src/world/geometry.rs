@@ -108,14 +108,6 @@ pub fn touches_or_leaves(road: &Road, human: &[State<f64>], other: &[State<f64>]
     hm.iter().any(|s| s[0] < lo || s[0] > hi) || min_gap_along(&hm, &om) <= 0.0
 }
 
-/// Whether your car's body reaches beyond a painted road edge at some moment of the continuous
-/// motion (the picture's `() over edge`, or its centre too: `() off road`).
-pub fn body_leaves(road: &Road, human: &[State<f64>]) -> bool {
-    motion(human)
-        .iter()
-        .any(|s| beyond_painted_edge(road, s) > 0.0)
-}
-
 /// How far the footprint at `s` reaches beyond the painted road edges (0 if it is on the road).
 pub fn beyond_painted_edge(road: &Road, s: &State<f64>) -> f64 {
     let [lo, hi] = road.painted_edges();
