@@ -23,6 +23,9 @@ struct Look {
     /// It comes nearer the other car than `picture::NEAR_MISS` and nearer than where both
     /// started: the moment the plot draws your car's body at (`picture::Happenings`).
     near_miss: bool,
+    /// No contact, but the cars would touch soon after the end if both went on
+    /// (`picture::Happenings::touch_after`).
+    touch_after: bool,
 }
 
 impl Look {
@@ -33,6 +36,7 @@ impl Look {
             seen,
             still: happenings.human.stands_still(),
             near_miss: happenings.near_miss.is_some(),
+            touch_after: happenings.touch_after.is_some(),
         }
     }
 }
@@ -69,6 +73,12 @@ pub fn describe_difference(
             lb.near_miss,
             "nearly touches the other car",
             "nearly touch the other car",
+        ),
+        event(
+            la.touch_after,
+            lb.touch_after,
+            "ends heading into the other car",
+            "end heading into the other car",
         ),
         event(
             sa.off_road,
@@ -171,6 +181,23 @@ mod tests {
         let off = straight(0.25, 0.0, 0.1);
         let text = describe_difference(&road, &d, &off, &far);
         assert!(text.starts_with("B leaves the road"), "{text}");
+    }
+
+    #[test]
+    fn a_drive_that_ends_heading_into_the_other_car_is_named() {
+        let road = Road::default();
+        // An oncoming car in your lane: A crawls on in it (0.4 apart at the end, closing at 0.4
+        // per second), B keeps the same pace in the next lane.
+        let oncoming = Trajectory {
+            states: std::array::from_fn(|k| [0.0, 0.8 - 0.06 * k as f64, 3.0 * FRAC_PI_2, 0.3]),
+        };
+        let (a, b) = (straight(0.0, 0.0, 0.02), straight(0.13, 0.0, 0.02));
+        let text = describe_difference(&road, &a, &b, &oncoming);
+        assert!(
+            text.starts_with("A ends heading into the other car"),
+            "{text}"
+        );
+        assert!(!text.contains("touches"), "{text}");
     }
 
     #[test]

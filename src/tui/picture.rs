@@ -27,6 +27,10 @@ pub const EDGE_NEAR: f64 = 0.04;
 pub const ON_EDGE: f64 = 0.01;
 /// A car whose speed at the end is above this has not stopped, whatever it did before.
 pub const STOPPED_SPEED: f64 = 0.05;
+/// How far past the end of a drive (seconds) the picture looks for a touch, both cars going on
+/// as they end (heading and speed held): what a person reads from two cars closing at the end
+/// of the plot, which the drive's own 1 s does not contain.
+pub const COAST_AHEAD: f64 = 1.0;
 
 /// Both cars at one moment of the continuous motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -150,8 +154,33 @@ pub struct Happenings {
     /// Where your car's footprint comes nearest a painted edge (or farthest beyond it), when that
     /// is within [`EDGE_NEAR`] of it.
     pub edge: Option<State<f64>>,
+    /// When the whole drive is shown without contact: the seconds after its end until the
+    /// footprints would meet, both cars going on as they end, if within [`COAST_AHEAD`].
+    pub touch_after: Option<f64>,
     pub human: CarHappenings,
     pub other: CarHappenings,
+}
+
+/// Going on past a drive's end is followed every this many seconds (a car at top speed moves a
+/// sixth of its length).
+pub const COAST_STEP: f64 = 0.025;
+
+/// The first moment (seconds) within [`COAST_AHEAD`] at which two cars going on from `human`
+/// and `other` with heading and speed held would touch, followed every [`COAST_STEP`].
+pub fn touch_going_on(human: &State<f64>, other: &State<f64>) -> Option<f64> {
+    let h = COAST_STEP;
+    let n = (COAST_AHEAD / h).round() as usize;
+    let at = |s: &State<f64>, t: f64| -> State<f64> {
+        [
+            s[0] + s[3] * s[2].cos() * t,
+            s[1] + s[3] * s[2].sin() * t,
+            s[2],
+            s[3],
+        ]
+    };
+    (1..=n)
+        .map(|k| k as f64 * h)
+        .find(|&t| footprints_overlap(&at(human, t), &at(other, t)))
 }
 
 /// The footprint's clearance from the painted edges: negative beyond them.
@@ -213,10 +242,17 @@ impl Happenings {
             })
             .filter(|(c, _)| *c < EDGE_NEAR)
             .map(|(_, s)| s);
+        let whole = last + 1 == human.states.len() && last + 1 == other.states.len();
+        let touch_after = if whole && contact.is_none() {
+            touch_going_on(&human.states[last], &other.states[last])
+        } else {
+            None
+        };
         Happenings {
             contact,
             near_miss,
             edge,
+            touch_after,
             human: CarHappenings::of(human, last, x_range),
             other: CarHappenings::of(other, last, x_range),
         }
@@ -231,6 +267,9 @@ impl Happenings {
             words.push(format!("X touch {:.1}s", c.step * dt));
         } else if self.near_miss.is_some() {
             words.push("x near miss".to_string());
+        }
+        if let Some(t) = self.touch_after {
+            words.push(format!("! touch +{t:.1}s"));
         }
         if self.human.leaves_pane {
             words.push("<> off pane".to_string());
@@ -272,6 +311,59 @@ pub(crate) mod tests {
             }),
         }
     }
+
+    /// A car driving straight *down* the road from (x, y0), `per_step` road units per step.
+    fn oncoming(x: f64, y0: f64, per_step: f64) -> Trajectory {
+        Trajectory {
+            states: std::array::from_fn(|k| {
+                [x, y0 - per_step * k as f64, 3.0 * FRAC_PI_2, per_step / 0.2]
+            }),
+        }
+    }
+
+    #[test]
+    fn cars_closing_at_the_end_are_named_with_the_time_to_touch() {
+        let road = Road::default();
+        let x_range = (-0.3, 0.3);
+        // Head-on in one lane: 0.4 apart (centres) at the end, closing at 0.1 + 0.3 per second;
+        // the footprints (0.15 long) meet 0.625 s after the end.
+        let (h, o) = (straight(0.0, 0.0, 0.02), oncoming(0.0, 0.8, 0.06));
+        let seen = Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range);
+        assert_eq!(seen.contact, None);
+        let t = seen.touch_after.expect("on course to touch");
+        assert!((0.6..=0.675).contains(&t), "{t}");
+        let note = seen.note(&road, 0.2);
+        assert!(note.contains(&format!("! touch +{t:.1}s")), "{note}");
+        // Only of the whole drive: a step before the end, the plot has not ended.
+        assert_eq!(
+            Happenings::up_to(&road, &h, &o, HORIZON_SHOWN - 1, x_range).touch_after,
+            None
+        );
+        // Catching a slower car: 0.25 apart at the end, closing at 0.25 per second: 0.4 s (the
+        // exact meeting falls on a step, so rounding may put it one step later).
+        let (h, o) = (straight(0.0, 0.0, 0.1), straight(0.0, 0.5, 0.05));
+        let t = Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range)
+            .touch_after
+            .expect("catching up");
+        assert!((0.375..=0.43).contains(&t), "{t}");
+        // Beside, or too far to meet within a second, or already touching: nothing to add.
+        let (h, o) = (straight(0.0, 0.0, 0.1), straight(0.13, 0.0, 0.1));
+        assert_eq!(
+            Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range).touch_after,
+            None
+        );
+        let (h, o) = (straight(0.0, 0.0, 0.02), oncoming(0.0, 3.0, 0.06));
+        assert_eq!(
+            Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range).touch_after,
+            None
+        );
+        let (h, o) = (straight(0.0, 0.0, 0.16), straight(0.0, 0.3, 0.05));
+        let seen = Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range);
+        assert!(seen.contact.is_some() && seen.touch_after.is_none());
+    }
+
+    /// The index of a drive's last state.
+    const HORIZON_SHOWN: usize = crate::world::HORIZON;
 
     #[test]
     fn contact_reversing_and_leaving_are_seen_when_they_happen() {

@@ -500,8 +500,8 @@ pub const PLOT_LEGEND: [&str; 11] = [
     "X your car where the cars first touch; x the other car then",
     "< > ^ v  a car beyond a side, the top or the bottom",
     "One vertical scale for every plot: top speed fills ~3/4.",
-    "Notes: touch 0.6s (time of contact), near miss, on edge /",
-    "over edge / off road (body / centre), reverses, stops.",
+    "Notes: touch 0.6s (contact), near miss, ! touch +0.4s (0.4 s after the end,",
+    "if both go on as they end), on / over edge, off road, reverses, stops.",
 ];
 
 fn draw_help(frame: &mut Frame, area: Rect) {
