@@ -153,7 +153,7 @@ pub fn describe_difference(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tui::picture::tests::straight;
+    use crate::tui::picture::tests::{oncoming, straight};
     use std::f64::consts::FRAC_PI_2;
 
     #[test]
@@ -188,11 +188,8 @@ mod tests {
         let road = Road::default();
         // An oncoming car in your lane: A crawls on in it (0.4 apart at the end, closing at 0.4
         // per second), B keeps the same pace in the next lane.
-        let oncoming = Trajectory {
-            states: std::array::from_fn(|k| [0.0, 0.8 - 0.06 * k as f64, 3.0 * FRAC_PI_2, 0.3]),
-        };
         let (a, b) = (straight(0.0, 0.0, 0.02), straight(0.13, 0.0, 0.02));
-        let text = describe_difference(&road, &a, &b, &oncoming);
+        let text = describe_difference(&road, &a, &b, &oncoming(0.0, 0.8, 0.06));
         assert!(
             text.starts_with("A ends heading into the other car"),
             "{text}"

@@ -31,6 +31,9 @@ pub const STOPPED_SPEED: f64 = 0.05;
 /// as they end (heading and speed held): what a person reads from two cars closing at the end
 /// of the plot, which the drive's own 1 s does not contain.
 pub const COAST_AHEAD: f64 = 1.0;
+/// Going on past a drive's end is followed every this many seconds (a car at top speed moves a
+/// sixth of its length).
+pub const COAST_STEP: f64 = 0.025;
 
 /// Both cars at one moment of the continuous motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -161,10 +164,6 @@ pub struct Happenings {
     pub other: CarHappenings,
 }
 
-/// Going on past a drive's end is followed every this many seconds (a car at top speed moves a
-/// sixth of its length).
-pub const COAST_STEP: f64 = 0.025;
-
 /// The first moment (seconds) within [`COAST_AHEAD`] at which two cars going on from `human`
 /// and `other` with heading and speed held would touch, followed every [`COAST_STEP`].
 pub fn touch_going_on(human: &State<f64>, other: &State<f64>) -> Option<f64> {
@@ -242,7 +241,7 @@ impl Happenings {
             })
             .filter(|(c, _)| *c < EDGE_NEAR)
             .map(|(_, s)| s);
-        let whole = last + 1 == human.states.len() && last + 1 == other.states.len();
+        let whole = last + 1 == human.states.len();
         let touch_after = if whole && contact.is_none() {
             touch_going_on(&human.states[last], &other.states[last])
         } else {
@@ -300,6 +299,7 @@ impl Happenings {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::world::HORIZON;
     use std::f64::consts::FRAC_PI_2;
 
     /// A car driving straight up the road from (x, y0), `per_step` road units per step (its
@@ -313,7 +313,7 @@ pub(crate) mod tests {
     }
 
     /// A car driving straight *down* the road from (x, y0), `per_step` road units per step.
-    fn oncoming(x: f64, y0: f64, per_step: f64) -> Trajectory {
+    pub(crate) fn oncoming(x: f64, y0: f64, per_step: f64) -> Trajectory {
         Trajectory {
             states: std::array::from_fn(|k| {
                 [x, y0 - per_step * k as f64, 3.0 * FRAC_PI_2, per_step / 0.2]
@@ -328,7 +328,7 @@ pub(crate) mod tests {
         // Head-on in one lane: 0.4 apart (centres) at the end, closing at 0.1 + 0.3 per second;
         // the footprints (0.15 long) meet 0.625 s after the end.
         let (h, o) = (straight(0.0, 0.0, 0.02), oncoming(0.0, 0.8, 0.06));
-        let seen = Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range);
+        let seen = Happenings::up_to(&road, &h, &o, HORIZON, x_range);
         assert_eq!(seen.contact, None);
         let t = seen.touch_after.expect("on course to touch");
         assert!((0.6..=0.675).contains(&t), "{t}");
@@ -336,34 +336,31 @@ pub(crate) mod tests {
         assert!(note.contains(&format!("! touch +{t:.1}s")), "{note}");
         // Only of the whole drive: a step before the end, the plot has not ended.
         assert_eq!(
-            Happenings::up_to(&road, &h, &o, HORIZON_SHOWN - 1, x_range).touch_after,
+            Happenings::up_to(&road, &h, &o, HORIZON - 1, x_range).touch_after,
             None
         );
         // Catching a slower car: 0.25 apart at the end, closing at 0.25 per second: 0.4 s (the
         // exact meeting falls on a step, so rounding may put it one step later).
         let (h, o) = (straight(0.0, 0.0, 0.1), straight(0.0, 0.5, 0.05));
-        let t = Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range)
+        let t = Happenings::up_to(&road, &h, &o, HORIZON, x_range)
             .touch_after
             .expect("catching up");
         assert!((0.375..=0.43).contains(&t), "{t}");
         // Beside, or too far to meet within a second, or already touching: nothing to add.
         let (h, o) = (straight(0.0, 0.0, 0.1), straight(0.13, 0.0, 0.1));
         assert_eq!(
-            Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range).touch_after,
+            Happenings::up_to(&road, &h, &o, HORIZON, x_range).touch_after,
             None
         );
         let (h, o) = (straight(0.0, 0.0, 0.02), oncoming(0.0, 3.0, 0.06));
         assert_eq!(
-            Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range).touch_after,
+            Happenings::up_to(&road, &h, &o, HORIZON, x_range).touch_after,
             None
         );
         let (h, o) = (straight(0.0, 0.0, 0.16), straight(0.0, 0.3, 0.05));
-        let seen = Happenings::up_to(&road, &h, &o, HORIZON_SHOWN, x_range);
+        let seen = Happenings::up_to(&road, &h, &o, HORIZON, x_range);
         assert!(seen.contact.is_some() && seen.touch_after.is_none());
     }
-
-    /// The index of a drive's last state.
-    const HORIZON_SHOWN: usize = crate::world::HORIZON;
 
     #[test]
     fn contact_reversing_and_leaving_are_seen_when_they_happen() {
