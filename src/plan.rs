@@ -40,6 +40,26 @@ pub fn reward_and_gradient(
     w: &Weights,
     controls: &[f64],
 ) -> (f64, Vec<f64>) {
+    objective_and_gradient(world, scenario, w, controls, None)
+}
+
+/// Weight of the clear margin's penalties, K·relu([`CLEAR_Q`] − q*)² + K·relu(m + [`CLEAR_AIM`] − g)²
+/// (q* the collision feature's soft closest approach, g the footprint gap in road units).
+const CLEAR_PENALTY: f64 = 1e5;
+/// The penalised polish first pushes the soft closest approach q* beyond this (q = 1: contact).
+const CLEAR_Q: f64 = 1.1;
+/// The penalised polish aims this far beyond the clear margin (road units), so that a polished
+/// drive keeps it with the penalty's slack.
+const CLEAR_AIM: f64 = 0.005;
+
+/// [`reward_and_gradient`], less the clear margin's penalties when a margin m is asked for.
+fn objective_and_gradient(
+    world: &World,
+    scenario: &Scenario,
+    w: &Weights,
+    controls: &[f64],
+    margin: Option<(f64, Limit)>,
+) -> (f64, Vec<f64>) {
     let other = world
         .rollout(&scenario.other_start, &scenario.other_controls)
         .map(|s| s.map(lift::<D>));
@@ -50,8 +70,29 @@ pub fn reward_and_gradient(
             D::from_re(controls[i]).derivative(i)
         })
     });
-    let phi = world.trajectory_features(&start, &u, &other);
-    let r = reward(w, &phi);
+    let human = world.rollout(&start, &u);
+    let phi = world.features(&human, &other);
+    let mut r = reward(w, &phi);
+    if let Some((m, limit)) = margin {
+        use crate::world::clearance::{beyond_edges, min_gap};
+        let q = crate::world::road_features::soft_closest_approach(&human, &other);
+        // Out of the contact ellipse (where the gap is flat), then out to the margin; and inside
+        // the painted edges as `limit` reads them.
+        let edge = match limit {
+            Limit::Body => beyond_edges(&world.road, &human, true),
+            Limit::Centre => beyond_edges(&world.road, &human, false),
+            Limit::Contact => lift::<D>(f64::NEG_INFINITY),
+        } + CLEAR_AIM;
+        for short in [
+            lift::<D>(CLEAR_Q) - q,
+            lift::<D>(m + CLEAR_AIM) - min_gap(&human, &other),
+            edge,
+        ] {
+            if value(short) > 0.0 {
+                r -= short * short * CLEAR_PENALTY;
+            }
+        }
+    }
     (
         value(r),
         r.eps.unwrap_generic(Const::<N>, U1).as_slice().to_vec(),
@@ -100,6 +141,24 @@ fn plan_from(
     let f = |u: &[f64]| reward_and_gradient(world, scenario, w, u);
     let best = maximize_in_box(&f, &flat(start), &lo, &hi, settings);
     (unflat(&best.x), best.value)
+}
+
+/// The controls maximising w·Φ less the clear margin's penalty, by bounded L-BFGS from `start`,
+/// and their reward w·Φ (without the penalty).
+fn plan_clear_from(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    start: &[Control<f64>; HORIZON],
+    margin: (f64, Limit),
+    settings: &optim::Settings,
+) -> Plan {
+    let (lo, hi) = control_box(bounds);
+    let f = |u: &[f64]| objective_and_gradient(world, scenario, w, u, Some(margin));
+    let best = maximize_in_box(&f, &flat(start), &lo, &hi, settings);
+    let u = unflat(&best.x);
+    (u, reward_of(world, scenario, w, &u))
 }
 
 /// The controls maximising w·Φ in `scenario`, by bounded L-BFGS from `start` (one start).
@@ -279,6 +338,52 @@ fn polish_best(
     best
 }
 
+/// The best drive that keeps `keep` (which asks for the clear margin `margin`): the first
+/// [`POLISHED`] of the whole pool and of its `clear` part (those that keep it already, best
+/// first), each polished against w·Φ less the margin's penalty ([`plan_clear_from`]), and the
+/// `clear` ones as they are. A drive that passes the other car too near is usually a small change
+/// from one that passes it wide: the penalty pushes the best drives out, where filtering alone
+/// keeps only those that were clear by chance.
+#[allow(clippy::too_many_arguments)]
+fn polish_clear(
+    world: &World,
+    bounds: &Bounds,
+    scenario: &Scenario,
+    w: &Weights,
+    pool: &[Plan],
+    clear: &[Plan],
+    margin: (f64, Limit),
+    settings: &optim::Settings,
+    keep: impl Fn(&[Control<f64>; HORIZON]) -> bool + Sync,
+) -> Option<Plan> {
+    let polish = optim::Settings {
+        max_iters: settings.max_iters.max(POLISH_ITERS),
+        ..*settings
+    };
+    let mut ranked = pool.to_vec();
+    ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let starts: Vec<&Plan> = ranked
+        .iter()
+        .take(POLISHED)
+        .chain(clear.iter().take(POLISHED))
+        .collect();
+    // Polished in parallel, kept in the starts' order (the same best on any threads).
+    let polished: Vec<Option<Plan>> = starts
+        .par_iter()
+        .map(|(u, _)| {
+            let p = plan_clear_from(world, bounds, scenario, w, u, margin, &polish);
+            keep(&p.0).then_some(p)
+        })
+        .collect();
+    let mut best: Option<Plan> = clear.first().copied();
+    for plan in polished.into_iter().flatten() {
+        if best.is_none_or(|b| plan.1 > b.1) {
+            best = Some(plan);
+        }
+    }
+    best
+}
+
 /// The best controls for w in `scenario` over many starts ([`robust_starts`]): every start is
 /// screened by [`SCREEN_ITERS`] L-BFGS iterations, the best [`POLISHED`] are run to `settings`'
 /// limit, and the best result is kept. Deterministic.
@@ -340,15 +445,21 @@ pub fn plan_drive_and_own(
     if !world.has_limits() {
         return (best.0, best.0);
     }
-    // Strictest first: each tier is tried where no drive found keeps the one before.
-    let tiers: &[Limit] = match (world.keep_on_road, world.keep_body_on_road) {
+    // Strictest first: each tier is tried where no drive found keeps the one before. The
+    // strictest road limit with the clear margin (where the world asks for one) comes first.
+    let road_tiers: &[Limit] = match (world.keep_on_road, world.keep_body_on_road) {
         (true, true) => &[Limit::Body, Limit::Centre, Limit::Contact],
         (true, false) => &[Limit::Centre, Limit::Contact],
         (false, _) => &[Limit::Contact],
     };
+    let margin = (world.clear_margin > 0.0).then(|| (road_tiers[0], world.clear_margin));
+    let tiers: Vec<(Limit, f64)> = margin
+        .into_iter()
+        .chain(road_tiers.iter().map(|&l| (l, 0.0)))
+        .collect();
     // The other car drives the same whatever your car does: its motion sampled once.
     let other = motion(&scenario.other_trajectory(world).states);
-    if keeps_limits(world, scenario, &other, &best.0, tiers[0]) {
+    if keeps_limits(world, scenario, &other, &best.0, tiers[0].0, tiers[0].1) {
         return (best.0, best.0);
     }
     // The screened results, and the starts themselves (a start that brakes may keep clear where
@@ -366,11 +477,20 @@ pub fn plan_drive_and_own(
         .collect();
     // Every limit first; then the centre on the road (where no drive found keeps the whole body
     // on it); then contact alone (where none keeps to the road).
-    for &limit in tiers {
-        let keeps = |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, &other, u, limit);
+    for &(limit, margin) in &tiers {
+        let keeps =
+            |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, &other, u, limit, margin);
         let mut clear: Vec<Plan> = pool.iter().copied().filter(|(u, _)| keeps(u)).collect();
         clear.sort_by(|a, b| b.1.total_cmp(&a.1));
-        if let Some(s) = polish_best(world, bounds, scenario, w, &clear, None, settings, keeps) {
+        let found = if margin > 0.0 {
+            let margin = (margin, limit);
+            polish_clear(
+                world, bounds, scenario, w, &pool, &clear, margin, settings, keeps,
+            )
+        } else {
+            polish_best(world, bounds, scenario, w, &clear, None, settings, keeps)
+        };
+        if let Some(s) = found {
             return (s.0, best.0);
         }
     }
@@ -393,18 +513,19 @@ enum Limit {
 /// (`world::geometry::motion` of its states): over the continuous motion, contact as
 /// [`touches`] reads it, the centre beyond a painted edge as `world::geometry::touches_or_leaves`
 /// reads it, the footprint beyond one by `world::geometry::beyond_painted_edge` (the picture's
-/// `() over edge`).
+/// `() over edge`); and with `margin` > 0, no nearer the other car than that (road units).
 fn keeps_limits(
     world: &World,
     scenario: &Scenario,
     other: &[State<f64>],
     u: &[Control<f64>; HORIZON],
     limit: Limit,
+    margin: f64,
 ) -> bool {
     use crate::world::geometry::{beyond_painted_edge, min_gap_along};
     let human = motion(&scenario.human_trajectory(world, u).states);
     // A NaN gap is not contact, as `touches` reads it.
-    let touching = min_gap_along(&human, other) <= 0.0;
+    let touching = min_gap_along(&human, other) <= margin;
     let [lo, hi] = world.road.painted_edges();
     let off_road = |s: &State<f64>| match limit {
         Limit::Body => beyond_painted_edge(&world.road, s) > 0.0,
@@ -460,6 +581,42 @@ mod tests {
         }
     }
 
+    /// The clear margin's penalised objective (road world, your car passing near the other car
+    /// with its body over the edge) has the exact gradient too.
+    #[test]
+    fn clear_margin_gradient_matches_finite_differences() {
+        let world = World::road();
+        let w = crate::reward::normalized(&crate::world::settings::ROAD_W_TRUE).expect("unit");
+        let s = Scenario {
+            human_start: [0.17, 0.0, FRAC_PI_2 - 0.05, 0.5],
+            other_start: [0.07, 0.2, FRAC_PI_2, 0.2],
+            other_controls: [[0.0, 0.0]; HORIZON],
+        };
+        let u: Vec<f64> = (0..N).map(|i| 0.2 * ((i as f64) * 1.3).cos()).collect();
+        for limit in [Limit::Body, Limit::Centre] {
+            let margin = Some((0.05, limit));
+            let f = |u: &[f64]| objective_and_gradient(&world, &s, &w, u, margin);
+            let (r, g) = f(&u);
+            assert!(
+                r < reward_and_gradient(&world, &s, &w, &u).0 - 1e-3,
+                "penalised"
+            );
+            for i in 0..N {
+                let h = 1e-7;
+                let mut p = u.clone();
+                p[i] += h;
+                let mut m = u.clone();
+                m[i] -= h;
+                let fd = (f(&p).0 - f(&m).0) / (2.0 * h);
+                assert!(
+                    (g[i] - fd).abs() < 1e-4 * (1.0 + fd.abs()),
+                    "{limit:?} {i}: {} vs {fd}",
+                    g[i]
+                );
+            }
+        }
+    }
+
     #[test]
     fn planned_controls_beat_the_start_and_stay_in_bounds() {
         let world = World::default();
@@ -510,8 +667,9 @@ mod tests {
                 let robust = plan_robust(&world, &bounds, s, w, None, &settings);
                 let drive = plan_drive(&world, &bounds, s, w, &settings);
                 let other = motion(&s.other_trajectory(&world).states);
-                if keeps_limits(&world, s, &other, &robust, Limit::Body) {
-                    // A best trajectory that keeps clear and on the road is driven as it is.
+                if keeps_limits(&world, s, &other, &robust, Limit::Body, world.clear_margin) {
+                    // A best trajectory that keeps clear (by the margin) and on the road is
+                    // driven as it is.
                     assert_eq!(drive, robust, "{}", sc.name);
                     continue;
                 }
@@ -542,6 +700,53 @@ mod tests {
         );
     }
 
+    /// A person's learned reward ("the left lane, half speed, clear", ten answers) overtakes the
+    /// slow car within 0.03 of its corner; asked for that margin (`world.clear_margin`), the car
+    /// passes it wider at a small cost in reward, rather than falling back behind it.
+    #[test]
+    fn a_clear_margin_keeps_the_car_out_of_a_near_miss() {
+        let world = World::road();
+        let bounds = world.bounds();
+        let settings = crate::query::SynthesisConfig::default().planner;
+        let s = &crate::world::scenario_file::builtin_scenarios()
+            .into_iter()
+            .find(|s| s.name == "overtake-slow-car")
+            .expect("overtake-slow-car")
+            .scenario;
+        let w = crate::reward::normalized(&[
+            -0.1, 0.1, -0.08, 0.1, -0.31, -0.26, 0.42, -0.32, -0.1, 0.19,
+        ])
+        .expect("unit");
+        let gap = |u: &[Control<f64>; HORIZON]| {
+            crate::world::geometry::min_gap(
+                &s.human_trajectory(&world, u).states,
+                &s.other_trajectory(&world).states,
+            )
+        };
+        let near = plan_drive(&world, &bounds, s, &w, &settings);
+        assert!(gap(&near) > 0.0 && gap(&near) < CLEAR, "{}", gap(&near));
+        const CLEAR: f64 = crate::world::limits::CLEAR_MARGIN;
+        let careful = World {
+            clear_margin: CLEAR,
+            ..world.clone()
+        };
+        let wide = plan_drive(&careful, &bounds, s, &w, &settings);
+        assert!(gap(&wide) > CLEAR, "{}", gap(&wide));
+        assert!(keeps(&world, s, &wide, Limit::Body));
+        let (r_near, r_wide) = (
+            reward_of(&world, s, &w, &near),
+            reward_of(&world, s, &w, &wide),
+        );
+        assert!(r_wide < r_near, "{r_wide} {r_near}");
+        // Falling back behind the slow car (what filtering the search's drives alone found)
+        // costs 0.19; the penalised polish passes wider for a sixth of that.
+        assert!(r_near - r_wide < 0.1, "{r_wide} {r_near}");
+        // Your car ends beside the slow car or beyond it, not behind.
+        let end = s.human_trajectory(&world, &wide).states[HORIZON];
+        let other_end = s.other_trajectory(&world).states[HORIZON];
+        assert!(end[0] < other_end[0] - 0.05, "{end:?} {other_end:?}");
+    }
+
     /// The built-in `drift-to-edge` scenario: you start angled towards the right road edge.
     fn drift_to_edge() -> Scenario {
         crate::world::scenario_file::builtin_scenarios()
@@ -559,6 +764,7 @@ mod tests {
             &motion(&s.other_trajectory(world).states),
             u,
             limit,
+            0.0,
         )
     }
 

@@ -16,7 +16,7 @@ pub const STILL_SPEED: f64 = 0.02;
 
 /// Closer than this (road units) without touching is a near miss worth naming and drawing (a car
 /// is 0.15 long, 0.075 wide; about one cell of an 80-column plot).
-pub const NEAR_MISS: f64 = 0.03;
+pub const NEAR_MISS: f64 = crate::world::limits::CLEAR_MARGIN;
 /// How much nearer than at the start a near miss must come (road units): a gap at the start is
 /// the scenario's, the same in A and B.
 pub const START_GAP_SLACK: f64 = 0.005;

@@ -25,6 +25,11 @@ pub const OTHER_LIMIT: f64 = 0.195 - CAR_WIDTH / 2.0;
 /// start whatever their headings.
 pub const START_GAP: f64 = 0.168;
 
+/// A gap between the footprints (road units, a fifth of a car length) the drive planned for a
+/// reward can be asked to keep from the other car (`world.clear_margin = 0.03`; off by default):
+/// a drive that passes nearer is a near miss (the picture's `x near miss`, the same distance).
+pub const CLEAR_MARGIN: f64 = 0.03;
+
 const _: () = assert!(START_GAP * START_GAP >= CAR_LENGTH * CAR_LENGTH + CAR_WIDTH * CAR_WIDTH);
 /// Penalty weight K.
 pub const PENALTY: f64 = 1e5;

@@ -24,6 +24,7 @@
 
 pub mod bounds;
 pub mod car;
+pub mod clearance;
 pub mod features;
 pub mod geometry;
 pub mod limits;
@@ -73,6 +74,11 @@ pub struct World {
     /// within the painted road edges where some drive found does, before its centre alone
     /// (`world.keep_body_on_road`, journal format 7 on; needs `keep_on_road`).
     pub keep_body_on_road: bool,
+    /// The gap (road units) the drive planned for a reward in the road world keeps from the other
+    /// car where some drive found does, before mere contact (`world.clear_margin`; 0, the
+    /// default: contact alone). [`limits::CLEAR_MARGIN`], the picture's "near miss", is the
+    /// measured suggestion (docs/results.md, "A clear margin").
+    pub clear_margin: f64,
     /// Whether the road world's prior also knows [`road_features::SHAPE_SIGNS`]
     /// (`world.shape_signs`, journal format 7 on). No effect in `paper` and `road-6`.
     pub shape_signs: bool,
@@ -89,6 +95,7 @@ impl Default for World {
             roughness: road_features::Roughness::default(),
             keep_on_road: true,
             keep_body_on_road: true,
+            clear_margin: 0.0,
             shape_signs: true,
         }
     }

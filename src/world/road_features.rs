@@ -333,6 +333,19 @@ pub fn trajectory_features<T: Scalar>(
     ]
 }
 
+/// q*, the collision feature's soft minimum over the steps of the closest approach q (1: the
+/// footprints touch; feature 5 is exp(−q*/2)): how the planner's clear margin pushes a drive out
+/// of contact, where the footprint gap is flat (`crate::plan::plan_drive`).
+pub fn soft_closest_approach<T: Scalar>(
+    human: &[State<T>; HORIZON + 1],
+    other: &[State<T>; HORIZON + 1],
+) -> T {
+    let q: [T; HORIZON] = std::array::from_fn(|t| {
+        closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1]).q()
+    });
+    soft_min(&q, COLLISION_SOFTMIN)
+}
+
 /// Smallest distance between the two cars' centres over the continuous motion (for checks and
 /// teachers; straight-line motion between states).
 pub fn min_centre_distance(human: &[State<f64>], other: &[State<f64>]) -> f64 {

@@ -49,6 +49,9 @@ pub const DT: Range = Range::above(0.0, 1.0);
 /// Friction α of eq. 17.
 pub const FRICTION: Range = Range::closed(0.0, 10.0);
 
+/// The gap a planned drive keeps from the other car (road units): none up to a car length.
+pub const CLEAR_MARGIN: Range = Range::closed(0.0, 0.15);
+
 /// `[world]` as written (unchecked).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -71,6 +74,9 @@ pub struct WorldSection {
     /// `() over edge`) where some drive found does, before its centre alone (true from journal
     /// format 7; false before). See [`World::keep_body_on_road`].
     pub keep_body_on_road: bool,
+    /// The gap (road units) that drive keeps from the other car where some drive found does,
+    /// before contact alone (0, the default: contact alone). See [`World::clear_margin`].
+    pub clear_margin: f64,
     /// Whether the road world's prior also knows the signs of a taste's shape, lanes ≥ 0 and
     /// speed deviation ≤ 0 (true from journal format 7; false before, when it knew five signs).
     /// See [`World::shape_signs`].
@@ -87,6 +93,7 @@ impl Default for WorldSection {
             roughness: Roughness::default().name().into(),
             keep_on_road: true,
             keep_body_on_road: true,
+            clear_margin: 0.0,
             shape_signs: true,
         }
     }
@@ -106,6 +113,7 @@ impl WorldSection {
         })?;
         within("dt", self.dt, DT)?;
         within("friction", self.friction, FRICTION)?;
+        within("clear_margin", self.clear_margin, CLEAR_MARGIN)?;
         let roughness = Roughness::parse(&self.roughness).ok_or_else(|| {
             SettingError::new(
                 "roughness",
@@ -125,6 +133,7 @@ impl WorldSection {
             roughness,
             keep_on_road: self.keep_on_road,
             keep_body_on_road: self.keep_body_on_road,
+            clear_margin: self.clear_margin,
             shape_signs: self.shape_signs,
         })
     }
