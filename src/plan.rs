@@ -58,7 +58,7 @@ fn objective_and_gradient(
     scenario: &Scenario,
     w: &Weights,
     controls: &[f64],
-    margin: Option<(f64, Limit)>,
+    margin: Option<(Clear, Limit)>,
 ) -> (f64, Vec<f64>) {
     let other = world
         .rollout(&scenario.other_start, &scenario.other_controls)
@@ -73,7 +73,7 @@ fn objective_and_gradient(
     let human = world.rollout(&start, &u);
     let phi = world.features(&human, &other);
     let mut r = reward(w, &phi);
-    if let Some((m, limit)) = margin {
+    if let Some((clear, limit)) = margin {
         use crate::world::clearance::{beyond_edges, min_gap};
         let q = crate::world::road_features::soft_closest_approach(&human, &other);
         // Out of the contact ellipse (where the gap is flat), then out to the margin; and inside
@@ -85,7 +85,7 @@ fn objective_and_gradient(
         } + CLEAR_AIM;
         for short in [
             lift::<D>(CLEAR_Q) - q,
-            lift::<D>(m + CLEAR_AIM) - min_gap(&human, &other),
+            lift::<D>(clear.margin + CLEAR_AIM) - min_gap(&human, &other, clear.ahead),
             edge,
         ] {
             if value(short) > 0.0 {
@@ -151,7 +151,7 @@ fn plan_clear_from(
     scenario: &Scenario,
     w: &Weights,
     start: &[Control<f64>; HORIZON],
-    margin: (f64, Limit),
+    margin: (Clear, Limit),
     settings: &optim::Settings,
 ) -> Plan {
     let (lo, hi) = control_box(bounds);
@@ -352,7 +352,7 @@ fn polish_clear(
     w: &Weights,
     pool: &[Plan],
     clear: &[Plan],
-    margin: (f64, Limit),
+    margin: (Clear, Limit),
     settings: &optim::Settings,
     keep: impl Fn(&[Control<f64>; HORIZON]) -> bool + Sync,
 ) -> Option<Plan> {
@@ -452,10 +452,15 @@ pub fn plan_drive_and_own(
         (true, false) => &[Limit::Centre, Limit::Contact],
         (false, _) => &[Limit::Contact],
     };
-    let margin = (world.clear_margin > 0.0).then(|| (road_tiers[0], world.clear_margin));
-    let tiers: Vec<(Limit, f64)> = margin
+    let asked = Clear {
+        margin: world.clear_margin,
+        ahead: world.clear_ahead,
+    };
+    let tiers: Vec<(Limit, Clear)> = asked
+        .is_asked()
+        .then_some((road_tiers[0], asked))
         .into_iter()
-        .chain(road_tiers.iter().map(|&l| (l, 0.0)))
+        .chain(road_tiers.iter().map(|&l| (l, Clear::NONE)))
         .collect();
     // The other car drives the same whatever your car does: its motion sampled once.
     let other = motion(&scenario.other_trajectory(world).states);
@@ -477,13 +482,14 @@ pub fn plan_drive_and_own(
         .collect();
     // Every limit first; then the centre on the road (where no drive found keeps the whole body
     // on it); then contact alone (where none keeps to the road).
-    for &(limit, margin) in &tiers {
-        let keeps =
-            |u: &[Control<f64>; HORIZON]| keeps_limits(world, scenario, &other, u, limit, margin);
+    for &(limit, clearance) in &tiers {
+        let keeps = |u: &[Control<f64>; HORIZON]| {
+            keeps_limits(world, scenario, &other, u, limit, clearance)
+        };
         let mut clear: Vec<Plan> = pool.iter().copied().filter(|(u, _)| keeps(u)).collect();
         clear.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let found = if margin > 0.0 {
-            let margin = (margin, limit);
+        let found = if clearance.is_asked() {
+            let margin = (clearance, limit);
             polish_clear(
                 world, bounds, scenario, w, &pool, &clear, margin, settings, keeps,
             )
@@ -495,6 +501,27 @@ pub fn plan_drive_and_own(
         }
     }
     (best.0, best.0)
+}
+
+/// What the car keeps from the other car beyond contact, where some drive does (`world.clear_margin`,
+/// `world.clear_ahead`): a footprint gap over `margin` (road units), also for `ahead` seconds
+/// past the drive's end with both cars going on as they end (the picture's `! touch +…s`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Clear {
+    margin: f64,
+    ahead: f64,
+}
+
+impl Clear {
+    /// Contact alone, over the drive.
+    const NONE: Clear = Clear {
+        margin: 0.0,
+        ahead: 0.0,
+    };
+
+    fn is_asked(self) -> bool {
+        self.margin > 0.0 || self.ahead > 0.0
+    }
 }
 
 /// What a drive the car drives must keep, strictest first ([`plan_drive`]'s tiers).
@@ -513,19 +540,25 @@ enum Limit {
 /// (`world::geometry::motion` of its states): over the continuous motion, contact as
 /// [`touches`] reads it, the centre beyond a painted edge as `world::geometry::touches_or_leaves`
 /// reads it, the footprint beyond one by `world::geometry::beyond_painted_edge` (the picture's
-/// `() over edge`); and with `margin` > 0, no nearer the other car than that (road units).
+/// `() over edge`); and no nearer the other car than `clear` asks, going on past the end too.
 fn keeps_limits(
     world: &World,
     scenario: &Scenario,
     other: &[State<f64>],
     u: &[Control<f64>; HORIZON],
     limit: Limit,
-    margin: f64,
+    clear: Clear,
 ) -> bool {
     use crate::world::geometry::{beyond_painted_edge, min_gap_along};
-    let human = motion(&scenario.human_trajectory(world, u).states);
+    let states = scenario.human_trajectory(world, u).states;
+    let human = motion(&states);
     // A NaN gap is not contact, as `touches` reads it.
-    let touching = min_gap_along(&human, other) <= margin;
+    let mut touching = min_gap_along(&human, other) <= clear.margin;
+    if clear.ahead > 0.0 && !touching {
+        let other_states = scenario.other_trajectory(world).states;
+        touching =
+            crate::world::clearance::min_gap(&states, &other_states, clear.ahead) <= clear.margin;
+    }
     let [lo, hi] = world.road.painted_edges();
     let off_road = |s: &State<f64>| match limit {
         Limit::Body => beyond_painted_edge(&world.road, s) > 0.0,
@@ -594,7 +627,11 @@ mod tests {
         };
         let u: Vec<f64> = (0..N).map(|i| 0.2 * ((i as f64) * 1.3).cos()).collect();
         for limit in [Limit::Body, Limit::Centre] {
-            let margin = Some((0.05, limit));
+            let clear = Clear {
+                margin: 0.05,
+                ahead: 1.0,
+            };
+            let margin = Some((clear, limit));
             let f = |u: &[f64]| objective_and_gradient(&world, &s, &w, u, margin);
             let (r, g) = f(&u);
             assert!(
@@ -667,7 +704,7 @@ mod tests {
                 let robust = plan_robust(&world, &bounds, s, w, None, &settings);
                 let drive = plan_drive(&world, &bounds, s, w, &settings);
                 let other = motion(&s.other_trajectory(&world).states);
-                if keeps_limits(&world, s, &other, &robust, Limit::Body, world.clear_margin) {
+                if keeps_limits(&world, s, &other, &robust, Limit::Body, Clear::NONE) {
                     // A best trajectory that keeps clear (by the margin) and on the road is
                     // driven as it is.
                     assert_eq!(drive, robust, "{}", sc.name);
@@ -747,6 +784,55 @@ mod tests {
         assert!(end[0] < other_end[0] - 0.05, "{end:?} {other_end:?}");
     }
 
+    /// A person's learned reward ("the right lane, moderate, well clear", ten answers, seed 34)
+    /// brakes in the oncoming car's lane in `head-on-swerve`: clear for the drive's second, but
+    /// the cars meet 0.3 s after it (the picture's `! touch +0.3s`). Asked to keep clear for a
+    /// second more (`world.clear_ahead`), the car moves over to the right lane at about the same
+    /// reward.
+    #[test]
+    fn keeping_clear_ahead_moves_out_of_an_oncoming_car() {
+        let world = World::road();
+        let bounds = world.bounds();
+        let settings = crate::query::SynthesisConfig::default().planner;
+        let s = &crate::world::scenario_file::builtin_scenarios()
+            .into_iter()
+            .find(|s| s.name == "head-on-swerve")
+            .expect("head-on-swerve")
+            .scenario;
+        let w = crate::reward::normalized(&[
+            -0.269, 0.250, 0.026, 0.115, -0.393, -0.455, 0.165, 0.220, -0.091, 0.229,
+        ])
+        .expect("unit");
+        let other = s.other_trajectory(&world).states;
+        let gap_ahead = |u: &[Control<f64>; HORIZON]| {
+            crate::world::clearance::min_gap(&s.human_trajectory(&world, u).states, &other, 1.0)
+        };
+        let braking = plan_drive(&world, &bounds, s, &w, &settings);
+        assert!(!touches(&world, s, &braking));
+        assert_eq!(
+            gap_ahead(&braking),
+            0.0,
+            "it meets the oncoming car after the end"
+        );
+        let careful = World {
+            clear_ahead: 1.0,
+            ..world.clone()
+        };
+        let swerving = plan_drive(&careful, &bounds, s, &w, &settings);
+        assert!(gap_ahead(&swerving) > 0.0);
+        assert!(keeps(&world, s, &swerving, Limit::Body));
+        let end = s.human_trajectory(&world, &swerving).states[HORIZON];
+        assert!(end[0] > 0.08, "in the right lane: {end:?}");
+        let (r_brake, r_swerve) = (
+            reward_of(&world, s, &w, &braking),
+            reward_of(&world, s, &w, &swerving),
+        );
+        assert!(
+            r_swerve <= r_brake && r_brake - r_swerve < 0.02,
+            "{r_swerve} {r_brake}"
+        );
+    }
+
     /// The built-in `drift-to-edge` scenario: you start angled towards the right road edge.
     fn drift_to_edge() -> Scenario {
         crate::world::scenario_file::builtin_scenarios()
@@ -764,7 +850,7 @@ mod tests {
             &motion(&s.other_trajectory(world).states),
             u,
             limit,
-            0.0,
+            Clear::NONE,
         )
     }
 

@@ -31,9 +31,8 @@ pub const STOPPED_SPEED: f64 = 0.05;
 /// as they end (heading and speed held): what a person reads from two cars closing at the end
 /// of the plot, which the drive's own 1 s does not contain.
 pub const COAST_AHEAD: f64 = 1.0;
-/// Going on past a drive's end is followed every this many seconds (a car at top speed moves a
-/// sixth of its length).
-pub const COAST_STEP: f64 = 0.025;
+/// Going on past a drive's end is followed every this many seconds.
+pub use crate::world::geometry::COAST_STEP;
 
 /// Both cars at one moment of the continuous motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -169,14 +168,7 @@ pub struct Happenings {
 pub fn touch_going_on(human: &State<f64>, other: &State<f64>) -> Option<f64> {
     let h = COAST_STEP;
     let n = (COAST_AHEAD / h).round() as usize;
-    let at = |s: &State<f64>, t: f64| -> State<f64> {
-        [
-            s[0] + s[3] * s[2].cos() * t,
-            s[1] + s[3] * s[2].sin() * t,
-            s[2],
-            s[3],
-        ]
-    };
+    let at = crate::world::geometry::going_on;
     (1..=n)
         .map(|k| k as f64 * h)
         .find(|&t| footprints_overlap(&at(human, t), &at(other, t)))

@@ -7,7 +7,7 @@
 //! the shortest corner-to-edge distance between the two rectangles, 0 where they overlap (there
 //! it is flat: the planner pushes out of contact by the collision feature's q first).
 
-use super::geometry::{SUBSTEPS, footprints_overlap};
+use super::geometry::{COAST_STEP, SUBSTEPS, footprints_overlap};
 use super::road_features::{CAR_LENGTH, CAR_WIDTH};
 use super::{HORIZON, Road, Scalar, State, lift, value};
 
@@ -68,12 +68,39 @@ fn interpolate<T: Scalar>(a: &State<T>, b: &State<T>, s: f64) -> State<T> {
     std::array::from_fn(|i| a[i] + (b[i] - a[i]) * s)
 }
 
-/// The sample points of a motion through x₀ … x_T, as [`super::geometry::motion`] takes them:
-/// (step t, fraction s), ending at (T − 1, 1).
-fn samples() -> impl Iterator<Item = (usize, f64)> {
+/// One sample of a motion through x₀ … x_T: a fraction of step t, or seconds past the end going on
+/// as it ends.
+#[derive(Clone, Copy, Debug)]
+enum Sample {
+    Step(usize, f64),
+    After(f64),
+}
+
+impl Sample {
+    fn of<T: Scalar>(self, x: &[State<T>; HORIZON + 1]) -> State<T> {
+        match self {
+            Sample::Step(t, s) => interpolate(&x[t], &x[t + 1], s),
+            Sample::After(secs) => {
+                let e = &x[HORIZON];
+                [
+                    e[0] + e[3] * e[2].cos() * secs,
+                    e[1] + e[3] * e[2].sin() * secs,
+                    e[2],
+                    e[3],
+                ]
+            }
+        }
+    }
+}
+
+/// The samples of a motion, as [`super::geometry::motion`] takes them (ending at x_T), then every
+/// [`COAST_STEP`] up to `ahead` seconds past the end ([`super::geometry::going_on`]).
+fn samples(ahead: f64) -> impl Iterator<Item = Sample> {
+    let after = (ahead / COAST_STEP).round() as usize;
     (0..HORIZON)
-        .flat_map(|t| (0..SUBSTEPS).map(move |k| (t, k as f64 / SUBSTEPS as f64)))
-        .chain(std::iter::once((HORIZON - 1, 1.0)))
+        .flat_map(|t| (0..SUBSTEPS).map(move |k| Sample::Step(t, k as f64 / SUBSTEPS as f64)))
+        .chain(std::iter::once(Sample::Step(HORIZON - 1, 1.0)))
+        .chain((1..=after).map(|k| Sample::After(k as f64 * COAST_STEP)))
 }
 
 /// The sample of the two motions where `measure` (in `f64`) is least, then `measure` there in `T`:
@@ -81,29 +108,35 @@ fn samples() -> impl Iterator<Item = (usize, f64)> {
 fn least_over_motion<T: Scalar>(
     human: &[State<T>; HORIZON + 1],
     other: &[State<T>; HORIZON + 1],
-    measure: impl Fn(&State<T>, &State<T>) -> T + Copy,
+    ahead: f64,
+    measure: impl Fn(&State<T>, &State<T>) -> T,
     measure_f64: impl Fn(&State<f64>, &State<f64>) -> f64,
 ) -> T {
     let (hv, ov) = (human.map(|s| s.map(value)), other.map(|s| s.map(value)));
-    let at = |x: &[State<f64>; HORIZON + 1], (t, s): (usize, f64)| interpolate(&x[t], &x[t + 1], s);
-    let least = samples()
-        .map(|ts| (ts, measure_f64(&at(&hv, ts), &at(&ov, ts))))
-        .fold(
-            ((0, 0.0), f64::INFINITY),
-            |b, c| if c.1 < b.1 { c } else { b },
-        )
+    let least = samples(ahead)
+        .map(|p| (p, measure_f64(&p.of(&hv), &p.of(&ov))))
+        .fold((Sample::Step(0, 0.0), f64::INFINITY), |b, c| {
+            if c.1 < b.1 { c } else { b }
+        })
         .0;
-    let (t, s) = least;
-    measure(
-        &interpolate(&human[t], &human[t + 1], s),
-        &interpolate(&other[t], &other[t + 1], s),
-    )
+    measure(&least.of(human), &least.of(other))
 }
 
 /// The smallest footprint gap of the two cars over their motions, sampled as
-/// [`super::geometry::min_gap`] samples them (equal to it in value).
-pub fn min_gap<T: Scalar>(human: &[State<T>; HORIZON + 1], other: &[State<T>; HORIZON + 1]) -> T {
-    least_over_motion(human, other, footprint_gap, super::geometry::footprint_gap)
+/// [`super::geometry::min_gap`] samples them (equal to it in value), and over `ahead` seconds
+/// past the end with both going on as they end.
+pub fn min_gap<T: Scalar>(
+    human: &[State<T>; HORIZON + 1],
+    other: &[State<T>; HORIZON + 1],
+    ahead: f64,
+) -> T {
+    least_over_motion(
+        human,
+        other,
+        ahead,
+        footprint_gap,
+        super::geometry::footprint_gap,
+    )
 }
 
 /// How far your car reaches beyond the painted road edges over its motion (road units; < 0: that
@@ -137,7 +170,7 @@ pub fn beyond_edges<T: Scalar>(road: &Road, human: &[State<T>; HORIZON + 1], bod
             .map(|&x| (x - hi).max(lo - x))
             .fold(f64::NEG_INFINITY, f64::max)
     };
-    -least_over_motion(human, human, reach, reach_f64)
+    -least_over_motion(human, human, 0.0, reach, reach_f64)
 }
 
 #[cfg(test)]
@@ -158,12 +191,19 @@ mod tests {
         for (x0, dx, heading) in [(-0.2, 0.01, FRAC_PI_2 + 0.4), (0.15, -0.01, FRAC_PI_2)] {
             let human = drive(x0, dx, heading);
             let plain = geometry::min_gap(&human, &other);
-            let here = min_gap(&human, &other);
+            let here = min_gap(&human, &other, 0.0);
             assert!((plain - here).abs() < 1e-12, "{plain} {here}");
             assert!(plain > 0.0);
         }
         let overlapping = drive(0.01, 0.0, FRAC_PI_2);
-        assert_eq!(min_gap(&overlapping, &other), 0.0);
+        assert_eq!(min_gap(&overlapping, &other, 0.0), 0.0);
+        // Going on: a car ahead in your lane, slower, is met after the end.
+        let ahead: [State<f64>; HORIZON + 1] =
+            std::array::from_fn(|t| [0.0, 0.4 + 0.02 * t as f64, FRAC_PI_2, 0.1]);
+        let behind: [State<f64>; HORIZON + 1] =
+            std::array::from_fn(|t| [0.0, 0.06 * t as f64, FRAC_PI_2, 0.3]);
+        assert!(min_gap(&behind, &ahead, 0.0) > 0.0);
+        assert_eq!(min_gap(&behind, &ahead, 1.0), 0.0);
     }
 
     /// Its derivative in your car's lateral position is the finite difference's.
@@ -179,7 +219,7 @@ mod tests {
                     Dual64::from(0.25),
                 ]
             });
-            min_gap(&human, &other.map(|s| s.map(Dual64::from)))
+            min_gap(&human, &other.map(|s| s.map(Dual64::from)), 1.0)
         };
         let x = -0.17;
         let exact = gap_at(Dual64::from(x).derivative()).eps;

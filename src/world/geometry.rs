@@ -69,6 +69,20 @@ pub fn footprint_gap(a: &State<f64>, b: &State<f64>) -> f64 {
     best
 }
 
+/// Going on past a drive's end is followed every this many seconds (a car at top speed moves a
+/// sixth of its length): the picture's `! touch +…s` and the planner's `world.clear_ahead`.
+pub const COAST_STEP: f64 = 0.025;
+
+/// Where a car at `s` is `t` seconds later going on as it is, heading and speed held.
+pub fn going_on(s: &State<f64>, t: f64) -> State<f64> {
+    [
+        s[0] + s[3] * s[2].cos() * t,
+        s[1] + s[3] * s[2].sin() * t,
+        s[2],
+        s[3],
+    ]
+}
+
 /// The state a fraction `s` ∈ [0, 1] of the way from `a` to `b`.
 pub fn interpolate(a: &State<f64>, b: &State<f64>, s: f64) -> State<f64> {
     std::array::from_fn(|i| a[i] + s * (b[i] - a[i]))

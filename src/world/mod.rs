@@ -79,6 +79,10 @@ pub struct World {
     /// default: contact alone). [`limits::CLEAR_MARGIN`], the picture's "near miss", is the
     /// measured suggestion (docs/results.md, "A clear margin").
     pub clear_margin: f64,
+    /// Seconds past the drive's end over which that drive also keeps clear (and `clear_margin`
+    /// away) with both cars going on as they end, heading and speed held (`world.clear_ahead`; 0,
+    /// the default: the drive's own second). The picture's `! touch +…s` looks 1 s ahead.
+    pub clear_ahead: f64,
     /// Whether the road world's prior also knows [`road_features::SHAPE_SIGNS`]
     /// (`world.shape_signs`, journal format 7 on). No effect in `paper` and `road-6`.
     pub shape_signs: bool,
@@ -96,6 +100,7 @@ impl Default for World {
             keep_on_road: true,
             keep_body_on_road: true,
             clear_margin: 0.0,
+            clear_ahead: 0.0,
             shape_signs: true,
         }
     }

@@ -51,6 +51,8 @@ pub const FRICTION: Range = Range::closed(0.0, 10.0);
 
 /// The gap a planned drive keeps from the other car (road units): none up to a car length.
 pub const CLEAR_MARGIN: Range = Range::closed(0.0, 0.15);
+/// Seconds past a planned drive's end it keeps clear over: none up to 2 s.
+pub const CLEAR_AHEAD: Range = Range::closed(0.0, 2.0);
 
 /// `[world]` as written (unchecked).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -77,6 +79,9 @@ pub struct WorldSection {
     /// The gap (road units) that drive keeps from the other car where some drive found does,
     /// before contact alone (0, the default: contact alone). See [`World::clear_margin`].
     pub clear_margin: f64,
+    /// Seconds past the drive's end over which it keeps clear too, both cars going on as they
+    /// end (0, the default: the drive's own second). See [`World::clear_ahead`].
+    pub clear_ahead: f64,
     /// Whether the road world's prior also knows the signs of a taste's shape, lanes ≥ 0 and
     /// speed deviation ≤ 0 (true from journal format 7; false before, when it knew five signs).
     /// See [`World::shape_signs`].
@@ -94,6 +99,7 @@ impl Default for WorldSection {
             keep_on_road: true,
             keep_body_on_road: true,
             clear_margin: 0.0,
+            clear_ahead: 0.0,
             shape_signs: true,
         }
     }
@@ -114,6 +120,7 @@ impl WorldSection {
         within("dt", self.dt, DT)?;
         within("friction", self.friction, FRICTION)?;
         within("clear_margin", self.clear_margin, CLEAR_MARGIN)?;
+        within("clear_ahead", self.clear_ahead, CLEAR_AHEAD)?;
         let roughness = Roughness::parse(&self.roughness).ok_or_else(|| {
             SettingError::new(
                 "roughness",
@@ -134,6 +141,7 @@ impl WorldSection {
             keep_on_road: self.keep_on_road,
             keep_body_on_road: self.keep_body_on_road,
             clear_margin: self.clear_margin,
+            clear_ahead: self.clear_ahead,
             shape_signs: self.shape_signs,
         })
     }
