@@ -552,13 +552,15 @@ fn keeps_limits(
     use crate::world::geometry::{beyond_painted_edge, min_gap_along};
     let states = scenario.human_trajectory(world, u).states;
     let human = motion(&states);
-    // A NaN gap is not contact, as `touches` reads it.
-    let mut touching = min_gap_along(&human, other) <= clear.margin;
-    if clear.ahead > 0.0 && !touching {
+    // A NaN gap is not contact, as `touches` reads it. Looking ahead, the clearance's gap covers
+    // the drive's samples too (the same values).
+    let gap = if clear.ahead > 0.0 {
         let other_states = scenario.other_trajectory(world).states;
-        touching =
-            crate::world::clearance::min_gap(&states, &other_states, clear.ahead) <= clear.margin;
-    }
+        crate::world::clearance::min_gap(&states, &other_states, clear.ahead)
+    } else {
+        min_gap_along(&human, other)
+    };
+    let touching = gap <= clear.margin;
     let [lo, hi] = world.road.painted_edges();
     let off_road = |s: &State<f64>| match limit {
         Limit::Body => beyond_painted_edge(&world.road, s) > 0.0,
@@ -745,11 +747,7 @@ mod tests {
         let world = World::road();
         let bounds = world.bounds();
         let settings = crate::query::SynthesisConfig::default().planner;
-        let s = &crate::world::scenario_file::builtin_scenarios()
-            .into_iter()
-            .find(|s| s.name == "overtake-slow-car")
-            .expect("overtake-slow-car")
-            .scenario;
+        let s = &builtin("overtake-slow-car");
         let w = crate::reward::normalized(&[
             -0.1, 0.1, -0.08, 0.1, -0.31, -0.26, 0.42, -0.32, -0.1, 0.19,
         ])
@@ -794,11 +792,7 @@ mod tests {
         let world = World::road();
         let bounds = world.bounds();
         let settings = crate::query::SynthesisConfig::default().planner;
-        let s = &crate::world::scenario_file::builtin_scenarios()
-            .into_iter()
-            .find(|s| s.name == "head-on-swerve")
-            .expect("head-on-swerve")
-            .scenario;
+        let s = &builtin("head-on-swerve");
         let w = crate::reward::normalized(&[
             -0.269, 0.250, 0.026, 0.115, -0.393, -0.455, 0.165, 0.220, -0.091, 0.229,
         ])
@@ -835,10 +829,15 @@ mod tests {
 
     /// The built-in `drift-to-edge` scenario: you start angled towards the right road edge.
     fn drift_to_edge() -> Scenario {
+        builtin("drift-to-edge")
+    }
+
+    /// A built-in scenario by name.
+    fn builtin(name: &str) -> Scenario {
         crate::world::scenario_file::builtin_scenarios()
             .into_iter()
-            .find(|s| s.name == "drift-to-edge")
-            .expect("drift-to-edge")
+            .find(|s| s.name == name)
+            .expect(name)
             .scenario
     }
 
