@@ -193,6 +193,10 @@ impl Config {
             cfg.world.shape_signs = false;
             cfg.world.keep_body_on_road = false;
         }
+        if format < 8 {
+            // Clear for the drive's own second until format 8 (no `clear_ahead` key).
+            cfg.world.clear_ahead = 0.0;
+        }
         cfg
     }
 

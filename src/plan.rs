@@ -43,8 +43,9 @@ pub fn reward_and_gradient(
     objective_and_gradient(world, scenario, w, controls, None)
 }
 
-/// Weight of the clear margin's penalties, K·relu([`CLEAR_Q`] − q*)² + K·relu(m + [`CLEAR_AIM`] − g)²
-/// (q* the collision feature's soft closest approach, g the footprint gap in road units).
+/// Weight of the clear margin's penalties per unit ‖w‖, K·relu([`CLEAR_Q`] − q*)² +
+/// K·relu(m + [`CLEAR_AIM`] − g)² (q* the collision feature's soft closest approach, g the footprint
+/// gap in road units).
 const CLEAR_PENALTY: f64 = 1e5;
 /// The penalised polish first pushes the soft closest approach q* beyond this (q = 1: contact).
 const CLEAR_Q: f64 = 1.1;
@@ -75,7 +76,7 @@ fn objective_and_gradient(
     let mut r = reward(w, &phi);
     if let Some((clear, limit)) = margin {
         use crate::world::clearance::{beyond_edges, min_gap};
-        let q = crate::world::road_features::soft_closest_approach(&human, &other);
+        let q = crate::world::road_features::soft_closest_approach(&phi);
         // Out of the contact ellipse (where the gap is flat), then out to the margin; and inside
         // the painted edges as `limit` reads them.
         let edge = match limit {
@@ -83,13 +84,15 @@ fn objective_and_gradient(
             Limit::Centre => beyond_edges(&world.road, &human, false),
             Limit::Contact => lift::<D>(f64::NEG_INFINITY),
         } + CLEAR_AIM;
+        // In the reward's own scale, so that c·w (c > 0) drives as w does.
+        let k = CLEAR_PENALTY * w.iter().map(|x| x * x).sum::<f64>().sqrt();
         for short in [
             lift::<D>(CLEAR_Q) - q,
             lift::<D>(clear.margin + CLEAR_AIM) - min_gap(&human, &other, clear.ahead),
             edge,
         ] {
             if value(short) > 0.0 {
-                r -= short * short * CLEAR_PENALTY;
+                r -= short * short * k;
             }
         }
     }
@@ -143,8 +146,8 @@ fn plan_from(
     (unflat(&best.x), best.value)
 }
 
-/// The controls maximising w·Φ less the clear margin's penalty, by bounded L-BFGS from `start`,
-/// and their reward w·Φ (without the penalty).
+/// The controls maximising w·Φ less the clearance's penalty, by bounded L-BFGS from `start`, and
+/// that penalised objective's value.
 fn plan_clear_from(
     world: &World,
     bounds: &Bounds,
@@ -157,8 +160,7 @@ fn plan_clear_from(
     let (lo, hi) = control_box(bounds);
     let f = |u: &[f64]| objective_and_gradient(world, scenario, w, u, Some(margin));
     let best = maximize_in_box(&f, &flat(start), &lo, &hi, settings);
-    let u = unflat(&best.x);
-    (u, reward_of(world, scenario, w, &u))
+    (unflat(&best.x), best.value)
 }
 
 /// The controls maximising w·Φ in `scenario`, by bounded L-BFGS from `start` (one start).
@@ -226,6 +228,12 @@ pub const RANDOM_STARTS: usize = 48;
 pub const SCREEN_ITERS: u64 = 20;
 /// Starts polished to full convergence after screening.
 pub const POLISHED: usize = 8;
+/// L-BFGS iterations of the clearance tier's screening run from every start: its line searches
+/// cost more than the plain reward's (the penalty is stiff), and a few iterations rank the starts.
+const CLEAR_SCREEN_ITERS: u64 = 5;
+/// Starts polished to full convergence in the clearance's tier, after screening
+/// ([`polish_clear`]).
+const POLISHED_CLEAR: usize = 4;
 /// Iteration cap of the polishing runs (at least; the planner setting if larger).
 pub const POLISH_ITERS: u64 = 200;
 
@@ -338,12 +346,15 @@ fn polish_best(
     best
 }
 
-/// The best drive that keeps `keep` (which asks for the clear margin `margin`): the first
-/// [`POLISHED`] of the whole pool and of its `clear` part (those that keep it already, best
-/// first), each polished against w·Φ less the margin's penalty ([`plan_clear_from`]), and the
-/// `clear` ones as they are. A drive that passes the other car too near is usually a small change
-/// from one that passes it wide: the penalty pushes the best drives out, where filtering alone
-/// keeps only those that were clear by chance.
+/// The best drive that keeps `keep` (which asks for the clearance `margin`). A drive that passes
+/// the other car too near, or ends on course to touch it, is usually a small change from one that
+/// keeps clear: a penalty pushes the best drives out, where filtering alone keeps only those that
+/// were clear by chance. The starts are the first [`POLISHED`] of the whole pool and of its
+/// `clear` part (those that keep it already, best first) and the manoeuvre grid (the drive that
+/// keeps clear is often another manoeuvre than w's best); each is screened by
+/// [`CLEAR_SCREEN_ITERS`] L-BFGS iterations on w·Φ less the clearance's penalty ([`plan_clear_from`]), the
+/// [`POLISHED_CLEAR`] best of those are polished to convergence, and the best that keeps `keep`, by w·Φ, is driven
+/// (the `clear` ones as they are count too).
 #[allow(clippy::too_many_arguments)]
 fn polish_clear(
     world: &World,
@@ -356,29 +367,50 @@ fn polish_clear(
     settings: &optim::Settings,
     keep: impl Fn(&[Control<f64>; HORIZON]) -> bool + Sync,
 ) -> Option<Plan> {
+    let screen = optim::Settings {
+        max_iters: CLEAR_SCREEN_ITERS.min(settings.max_iters),
+        ..*settings
+    };
     let polish = optim::Settings {
         max_iters: settings.max_iters.max(POLISH_ITERS),
         ..*settings
     };
+    // Searched for w/‖w‖ (the iterations' tolerances are absolute), so that c·w (c > 0) drives
+    // as w does; drives are compared by w's reward.
+    let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let unit: Weights = std::array::from_fn(|i| if norm > 0.0 { w[i] / norm } else { w[i] });
     let mut ranked = pool.to_vec();
     ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let starts: Vec<&Plan> = ranked
+    let grid = robust_starts(bounds, None);
+    let starts: Vec<&[Control<f64>; HORIZON]> = ranked
         .iter()
         .take(POLISHED)
         .chain(clear.iter().take(POLISHED))
+        .map(|(u, _)| u)
+        // Zero controls and the manoeuvres of `robust_starts`, without its random starts.
+        .chain(
+            grid.iter()
+                .take(1 + STEER_SHAPES.len() * ACCEL_LEVELS.len()),
+        )
         .collect();
-    // Polished in parallel, kept in the starts' order (the same best on any threads).
-    let polished: Vec<Option<Plan>> = starts
+    // In parallel, kept in the starts' order (the same drive on any threads).
+    let mut screened: Vec<Plan> = starts
         .par_iter()
-        .map(|(u, _)| {
-            let p = plan_clear_from(world, bounds, scenario, w, u, margin, &polish);
-            keep(&p.0).then_some(p)
-        })
+        .map(|u| plan_clear_from(world, bounds, scenario, &unit, u, margin, &screen))
+        .collect();
+    screened.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let polished: Vec<[Control<f64>; HORIZON]> = screened
+        .par_iter()
+        .take(POLISHED_CLEAR)
+        .map(|(u, _)| plan_clear_from(world, bounds, scenario, &unit, u, margin, &polish).0)
         .collect();
     let mut best: Option<Plan> = clear.first().copied();
-    for plan in polished.into_iter().flatten() {
-        if best.is_none_or(|b| plan.1 > b.1) {
-            best = Some(plan);
+    for u in polished.iter().chain(screened.iter().map(|(u, _)| u)) {
+        if keep(u) {
+            let plan = (*u, reward_of(world, scenario, w, u));
+            if best.is_none_or(|b| plan.1 > b.1) {
+                best = Some(plan);
+            }
         }
     }
     best
@@ -706,7 +738,11 @@ mod tests {
                 let robust = plan_robust(&world, &bounds, s, w, None, &settings);
                 let drive = plan_drive(&world, &bounds, s, w, &settings);
                 let other = motion(&s.other_trajectory(&world).states);
-                if keeps_limits(&world, s, &other, &robust, Limit::Body, Clear::NONE) {
+                let asked = Clear {
+                    margin: world.clear_margin,
+                    ahead: world.clear_ahead,
+                };
+                if keeps_limits(&world, s, &other, &robust, Limit::Body, asked) {
                     // A best trajectory that keeps clear (by the margin) and on the road is
                     // driven as it is.
                     assert_eq!(drive, robust, "{}", sc.name);
@@ -785,11 +821,16 @@ mod tests {
     /// A person's learned reward ("the right lane, moderate, well clear", ten answers, seed 34)
     /// brakes in the oncoming car's lane in `head-on-swerve`: clear for the drive's second, but
     /// the cars meet 0.3 s after it (the picture's `! touch +0.3s`). Asked to keep clear for a
-    /// second more (`world.clear_ahead`), the car moves over to the right lane at about the same
-    /// reward.
+    /// second more (`world.clear_ahead`, journal format 8's default), the car moves over to the
+    /// right lane at about the same reward.
     #[test]
     fn keeping_clear_ahead_moves_out_of_an_oncoming_car() {
-        let world = World::road();
+        let careful = World::road();
+        assert_eq!(careful.clear_ahead, 1.0);
+        let world = World {
+            clear_ahead: 0.0,
+            ..careful.clone()
+        };
         let bounds = world.bounds();
         let settings = crate::query::SynthesisConfig::default().planner;
         let s = &builtin("head-on-swerve");
@@ -808,10 +849,6 @@ mod tests {
             0.0,
             "it meets the oncoming car after the end"
         );
-        let careful = World {
-            clear_ahead: 1.0,
-            ..world.clone()
-        };
         let swerving = plan_drive(&careful, &bounds, s, &w, &settings);
         assert!(gap_ahead(&swerving) > 0.0);
         assert!(keeps(&world, s, &swerving, Limit::Body));
@@ -825,6 +862,72 @@ mod tests {
             r_swerve <= r_brake && r_brake - r_swerve < 0.02,
             "{r_swerve} {r_brake}"
         );
+    }
+
+    /// The clearance's search drives c·w (c > 0) as it drives w, whatever the scale of the
+    /// iterations' absolute tolerances: from the same pool, three rewards drawn from the normal
+    /// and four times them choose the same drive in every built-in scenario where the best drive
+    /// ends on course to touch.
+    #[test]
+    fn the_clearance_search_drives_a_scaled_reward_as_the_reward() {
+        let world = World::road();
+        let bounds = world.bounds();
+        let settings = crate::query::SynthesisConfig::default().planner;
+        let mut rng = crate::rng::Stream::new(5, crate::rng::Purpose::Planner, 1);
+        let asked = Clear {
+            margin: 0.0,
+            ahead: world.clear_ahead,
+        };
+        let mut met = 0;
+        for _ in 0..3 {
+            let w: Weights = std::array::from_fn(|_| rng.normal());
+            let big: Weights = w.map(|x| 4.0 * x);
+            for sc in crate::world::scenario_file::builtin_scenarios() {
+                let s = &sc.scenario;
+                let other = motion(&s.other_trajectory(&world).states);
+                let keeps = |u: &[Control<f64>; HORIZON]| {
+                    keeps_limits(&world, s, &other, u, Limit::Body, asked)
+                };
+                let search = robust_search(&world, &bounds, s, &w, None, &settings);
+                if keeps(&search.best.0) {
+                    continue;
+                }
+                met += 1;
+                let pool: Vec<Plan> = search.screened.clone();
+                let clear: Vec<Plan> = pool.iter().copied().filter(|p| keeps(&p.0)).collect();
+                let drive = |w: &Weights| {
+                    let rescored: Vec<Plan> = pool
+                        .iter()
+                        .map(|p| (p.0, reward_of(&world, s, w, &p.0)))
+                        .collect();
+                    let clear: Vec<Plan> = clear
+                        .iter()
+                        .map(|p| (p.0, reward_of(&world, s, w, &p.0)))
+                        .collect();
+                    let m = (asked, Limit::Body);
+                    polish_clear(
+                        &world, &bounds, s, w, &rescored, &clear, m, &settings, keeps,
+                    )
+                    .map(|p| p.0)
+                };
+                let (a, b) = (drive(&w), drive(&big));
+                assert_eq!(a.is_some(), b.is_some(), "{}", sc.name);
+                if let (Some(a), Some(b)) = (a, b) {
+                    let (ta, tb) = (
+                        s.human_trajectory(&world, &a),
+                        s.human_trajectory(&world, &b),
+                    );
+                    let apart = ta
+                        .states
+                        .iter()
+                        .zip(&tb.states)
+                        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+                        .fold(0.0, f64::max);
+                    assert!(apart < 1e-6, "{}: {apart} {w:?}", sc.name);
+                }
+            }
+        }
+        assert!(met >= 3, "the test meets the clearance's tier: {met}");
     }
 
     /// The built-in `drift-to-edge` scenario: you start angled towards the right road edge.

@@ -608,6 +608,16 @@ fn the_format_decides(old: u32, key: &str, value: serde_json::Value) {
     assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
 }
 
+/// A format 7 journal's Likert phase drove each reward clear for the drive's own second: it
+/// verifies as it was written, and the same lines labelled format 8 (whose car keeps clear a
+/// second past the end too) do not, until the header names `clear_ahead = 0`. The journal is
+/// `oracle --queries 10 --likert` of format 7's last binary, its header without the two
+/// clearance keys that binary had added (as format 7 wrote it before them).
+#[test]
+fn a_format_7_journal_verifies_with_the_clearance_of_its_day() {
+    the_format_decides(7, "clear_ahead", 0.0.into());
+}
+
 /// A format 6 journal's prior knew five signs: it verifies as it was written, and the same lines
 /// labelled format 7 (whose prior also knows lanes ≥ 0 and speed deviation ≤ 0) do not, until
 /// the header names `shape_signs = false`.

@@ -38,7 +38,10 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// (`world.shape_signs`), and the drive planned for a reward keeps your car's whole body on the
 /// road where it can (`world.keep_body_on_road`); a format 6 journal is read with the five signs
 /// and the centre alone, as it drove.
-pub const FORMAT_VERSION: u32 = 7;
+/// 8: the drive planned for a reward keeps clear of the other car for a second past its end too,
+/// both cars going on as they end, where some drive does (`world.clear_ahead`); a format 7
+/// journal is read with the drive's own second, as it drove.
+pub const FORMAT_VERSION: u32 = 8;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

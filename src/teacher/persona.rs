@@ -36,10 +36,14 @@ pub enum Taste {
     /// Keeps a full lane between itself and the other car, whichever side that is: a taste of
     /// where the other car is, which no weighting of drivepref's features can say exactly.
     WideBerth,
+    /// The middle lane, moderate and well clear, judging where the drive is heading too: a drive
+    /// that ends on course to touch the other car is as bad as touching it (as three people at
+    /// the terminal rated it).
+    LookAhead,
 }
 
 impl Taste {
-    pub const ALL: [Taste; 8] = [
+    pub const ALL: [Taste; 9] = [
         Taste::Cautious,
         Taste::Sporty,
         Taste::LaneKeeper,
@@ -48,6 +52,7 @@ impl Taste {
         Taste::Defensive,
         Taste::Leisurely,
         Taste::WideBerth,
+        Taste::LookAhead,
     ];
     /// The personas of the first releases (docs/results.md, "What simulated people rate").
     pub const ORIGINAL: [Taste; 3] = [Taste::Cautious, Taste::Sporty, Taste::LaneKeeper];
@@ -62,6 +67,7 @@ impl Taste {
             Taste::Defensive => "defensive",
             Taste::Leisurely => "leisurely",
             Taste::WideBerth => "wide-berth",
+            Taste::LookAhead => "look-ahead",
         }
     }
 
@@ -114,6 +120,12 @@ impl Taste {
                  between itself and the other car, two lane widths centre to centre (60 %), a \
                  lane centre (20 %) and a speed near 0.5 (20 %)"
             }
+            Taste::LookAhead => {
+                "never touches the other car or leaves the road, nor ends on course to touch it \
+                 within a second (both going on as they end); then prefers the middle lane's \
+                 centre (35 %), a gap of 0.1 to the other car over the drive and that second \
+                 (30 %), a speed near 0.5 (20 %) and a heading along the road (15 %)"
+            }
         }
     }
 }
@@ -127,6 +139,8 @@ pub enum Rule {
     StayOnRoad,
     /// The car moves backwards.
     NoReversing,
+    /// The drive ends on course to touch the other car within [`super::seen::LOOK_AHEAD`].
+    NoContactAhead,
 }
 
 impl Rule {
@@ -135,6 +149,7 @@ impl Rule {
             Rule::NoContact => seen.contact(),
             Rule::StayOnRoad => seen.off_road,
             Rule::NoReversing => seen.reversing,
+            Rule::NoContactAhead => seen.contact_ahead(),
         }
     }
 
@@ -143,6 +158,7 @@ impl Rule {
             Rule::NoContact => "contact",
             Rule::StayOnRoad => "off the road",
             Rule::NoReversing => "reversing",
+            Rule::NoContactAhead => "on course to touch",
         }
     }
 }
@@ -167,6 +183,12 @@ impl Persona {
     pub fn rules(&self) -> &'static [Rule] {
         match self.taste {
             Taste::Sporty => &[Rule::NoContact, Rule::NoReversing],
+            Taste::LookAhead => &[
+                Rule::NoContact,
+                Rule::NoContactAhead,
+                Rule::StayOnRoad,
+                Rule::NoReversing,
+            ],
             _ => &[Rule::NoContact, Rule::StayOnRoad, Rule::NoReversing],
         }
     }
@@ -230,6 +252,12 @@ impl Persona {
                 0.60 * saturate(seen.lateral_separation, 0.26)
                     + 0.20 * (1.0 - seen.lane_offset)
                     + 0.20 * near(seen.mean_speed, 0.5, 0.4)
+            }
+            Taste::LookAhead => {
+                0.35 * (1.0 - seen.middle_lane_offset)
+                    + 0.30 * saturate(seen.min_gap.min(seen.gap_ahead), 0.1)
+                    + 0.20 * near(seen.mean_speed, 0.5, 0.4)
+                    + 0.15 * heading(PI / 6.0)
             }
         }
     }

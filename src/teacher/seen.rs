@@ -1,7 +1,7 @@
 //! What a person watching the lane plot can see of the human car's motion, measured from
 //! positions, headings and speeds over the continuous motion (never from the features).
 
-use crate::world::geometry::{beyond_painted_edge, min_gap_along, motion};
+use crate::world::geometry::{beyond_painted_edge, min_gap_along, min_gap_going_on, motion};
 use crate::world::road::LANE_WIDTH;
 use crate::world::{Road, State};
 use std::f64::consts::FRAC_PI_2;
@@ -36,7 +36,18 @@ pub struct Seen {
     /// Share of the motion in which your car is in the other car's lane (nearest lane centre)
     /// within three car lengths (0.45) of it along the road.
     pub shares_lane: f64,
+    /// Mean distance of the centre from the middle lane's centre, in lane widths (0 … 1).
+    pub middle_lane_offset: f64,
+    /// Smallest footprint gap over the [`LOOK_AHEAD`] seconds after the drive's end, both cars
+    /// going on as they end, heading and speed held (0: the drive ends on course to touch; the
+    /// picture's `! touch +…s`).
+    pub gap_ahead: f64,
 }
+
+/// How far past the drive's end a person looks (seconds): the picture's `! touch +…s` looks as
+/// far. Three people at the terminal rated a drive clear for its second but on course to touch
+/// the oncoming car 1–2 of 7 (docs/results.md, "Three people at the terminal").
+pub const LOOK_AHEAD: f64 = 1.0;
 
 impl Seen {
     /// Watch the human car `human` beside the other car `other` (states x₀ … x_T).
@@ -103,7 +114,19 @@ impl Seen {
             })
             .count() as f64
             / n;
+        let middle = road.lane_centres[road.lane_centres.len() / 2];
+        let middle_lane_offset = human
+            .iter()
+            .map(|s| ((s[0] - middle).abs() / LANE_WIDTH).min(1.0))
+            .sum::<f64>()
+            / human.len().max(1) as f64;
+        let gap_ahead = match (human.last(), other.last()) {
+            (Some(h), Some(o)) => min_gap_going_on(h, o, LOOK_AHEAD),
+            _ => f64::INFINITY,
+        };
         Seen {
+            middle_lane_offset,
+            gap_ahead,
             right_lane_offset,
             heading_change,
             speed_change,
@@ -123,6 +146,11 @@ impl Seen {
     /// Whether the cars touch at some moment.
     pub fn contact(&self) -> bool {
         self.min_gap <= 0.0
+    }
+
+    /// Whether the drive ends on course to touch the other car within [`LOOK_AHEAD`].
+    pub fn contact_ahead(&self) -> bool {
+        self.gap_ahead <= 0.0
     }
 }
 
@@ -166,5 +194,26 @@ mod tests {
         assert!(Seen::watch(&road, &back, &straight(0.13, 0.0, 0.5)).reversing);
         let bumped = Seen::watch(&road, &straight(0.0, 0.0, 0.5), &straight(0.0, 0.12, 0.5));
         assert!(bumped.contact());
+    }
+
+    #[test]
+    fn a_drive_that_ends_on_course_to_touch() {
+        let road = Road::default();
+        // Oncoming in the same lane, 0.5 ahead centre to centre at the end (a gap of 0.35),
+        // closing at 0.9 a second: the noses meet 0.39 s after the end.
+        let oncoming: Vec<State<f64>> = (0..6)
+            .map(|t| [0.0, 1.4 - 0.08 * t as f64, -FRAC_PI_2, 0.4])
+            .collect();
+        let s = Seen::watch(&road, &straight(0.0, 0.0, 0.5), &oncoming);
+        assert!(
+            !s.contact() && s.contact_ahead(),
+            "{} {}",
+            s.min_gap,
+            s.gap_ahead
+        );
+        // In the next lane it passes by.
+        let beside = Seen::watch(&road, &straight(0.13, 0.0, 0.5), &oncoming);
+        assert!(!beside.contact_ahead() && (beside.gap_ahead - 0.055).abs() < 1e-9);
+        assert!((beside.middle_lane_offset - 1.0).abs() < 1e-12 && s.middle_lane_offset == 0.0);
     }
 }

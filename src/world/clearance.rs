@@ -7,7 +7,7 @@
 //! the shortest corner-to-edge distance between the two rectangles, 0 where they overlap (there
 //! it is flat: the planner pushes out of contact by the collision feature's q first).
 
-use super::geometry::{COAST_STEP, SUBSTEPS, footprints_overlap};
+use super::geometry::{COAST_STEP, HALF_DIAGONAL, SUBSTEPS, footprints_overlap};
 use super::road_features::{CAR_LENGTH, CAR_WIDTH};
 use super::{HORIZON, Road, Scalar, State, lift, value};
 
@@ -111,14 +111,18 @@ fn least_over_motion<T: Scalar>(
     ahead: f64,
     measure: impl Fn(&State<T>, &State<T>) -> T,
     measure_f64: impl Fn(&State<f64>, &State<f64>) -> f64,
+    at_least: impl Fn(&State<f64>, &State<f64>) -> f64,
 ) -> T {
     let (hv, ov) = (human.map(|s| s.map(value)), other.map(|s| s.map(value)));
-    let least = samples(ahead)
-        .map(|p| (p, measure_f64(&p.of(&hv), &p.of(&ov))))
-        .fold((Sample::Step(0, 0.0), f64::INFINITY), |b, c| {
-            if c.1 < b.1 { c } else { b }
-        })
-        .0;
+    let samples: Vec<Sample> = samples(ahead).collect();
+    let at: Vec<(State<f64>, State<f64>)> =
+        samples.iter().map(|p| (p.of(&hv), p.of(&ov))).collect();
+    let least = super::geometry::least_by_bound(
+        at.len(),
+        |i| at_least(&at[i].0, &at[i].1),
+        |i| measure_f64(&at[i].0, &at[i].1),
+    )
+    .map_or(Sample::Step(0, 0.0), |(i, _)| samples[i]);
     measure(&least.of(human), &least.of(other))
 }
 
@@ -136,6 +140,7 @@ pub fn min_gap<T: Scalar>(
         ahead,
         footprint_gap,
         super::geometry::footprint_gap,
+        super::geometry::footprint_gap_at_least,
     )
 }
 
@@ -144,14 +149,14 @@ pub fn min_gap<T: Scalar>(
 /// (as [`super::geometry::beyond_painted_edge`] reads them), else its centre.
 pub fn beyond_edges<T: Scalar>(road: &Road, human: &[State<T>; HORIZON + 1], body: bool) -> T {
     let [lo, hi] = road.painted_edges();
-    let reach = move |s: &State<T>, _: &State<T>| -> T {
-        let points: Vec<T> = if body {
-            corners(s).iter().map(|c| c.0).collect()
+    let inside = move |s: &State<T>, _: &State<T>| -> T {
+        let xs: [T; 4] = if body {
+            corners(s).map(|c| c.0)
         } else {
-            vec![s[0]]
+            [s[0]; 4]
         };
         let mut most = lift::<T>(f64::NEG_INFINITY);
-        for x in points {
+        for x in xs {
             for beyond in [x - lift::<T>(hi), lift::<T>(lo) - x] {
                 if value(beyond) > value(most) {
                     most = beyond;
@@ -160,17 +165,20 @@ pub fn beyond_edges<T: Scalar>(road: &Road, human: &[State<T>; HORIZON + 1], bod
         }
         -most
     };
-    let reach_f64 = |s: &State<f64>, _: &State<f64>| {
-        let xs: Vec<f64> = if body {
-            corners(s).iter().map(|c| c.0).collect()
+    let inside_f64 = |s: &State<f64>, _: &State<f64>| {
+        let xs: [f64; 4] = if body {
+            super::geometry::corners(s).map(|c| c.0)
         } else {
-            vec![s[0]]
+            [s[0]; 4]
         };
         -xs.iter()
             .map(|&x| (x - hi).max(lo - x))
             .fold(f64::NEG_INFINITY, f64::max)
     };
-    -least_over_motion(human, human, 0.0, reach, reach_f64)
+    // The body's corners lie within a half-diagonal of its centre.
+    let reach = if body { HALF_DIAGONAL } else { 0.0 };
+    let at_least = |s: &State<f64>, _: &State<f64>| (hi - s[0]).min(s[0] - lo) - reach;
+    -least_over_motion(human, human, 0.0, inside, inside_f64, at_least)
 }
 
 #[cfg(test)]

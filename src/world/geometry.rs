@@ -10,20 +10,26 @@ use super::{Road, State};
 /// Samples per step when a motion is followed between states.
 pub const SUBSTEPS: usize = 8;
 
-/// The four corners of a car's footprint at state `s` (centre `s[0], s[1]`, heading `s[2]`).
-pub fn corners(s: &State<f64>) -> [(f64, f64); 4] {
-    let (sin, cos) = s[2].sin_cos();
-    let (hl, hw) = (CAR_LENGTH / 2.0, CAR_WIDTH / 2.0);
-    [(hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw)]
-        .map(|(l, w)| (s[0] + l * cos - w * sin, s[1] + l * sin + w * cos))
+/// A footprint: its four corners and the unit normals of its edges (one `sin_cos`).
+struct Footprint {
+    corners: [(f64, f64); 4],
+    normals: [(f64, f64); 2],
 }
 
-/// Whether two footprints overlap (separating-axis test on the four edge normals).
-pub fn footprints_overlap(a: &State<f64>, b: &State<f64>) -> bool {
-    let (ca, cb) = (corners(a), corners(b));
-    for s in [a, b] {
+impl Footprint {
+    fn at(s: &State<f64>) -> Self {
         let (sin, cos) = s[2].sin_cos();
-        for axis in [(cos, sin), (-sin, cos)] {
+        let (hl, hw) = (CAR_LENGTH / 2.0, CAR_WIDTH / 2.0);
+        Footprint {
+            corners: [(hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw)]
+                .map(|(l, w)| (s[0] + l * cos - w * sin, s[1] + l * sin + w * cos)),
+            normals: [(cos, sin), (-sin, cos)],
+        }
+    }
+
+    /// Whether two footprints overlap (separating-axis test on the four edge normals).
+    fn overlaps(&self, other: &Footprint) -> bool {
+        for axis in self.normals.iter().chain(&other.normals) {
             let project = |c: &[(f64, f64); 4]| {
                 c.iter()
                     .map(|q| q.0 * axis.0 + q.1 * axis.1)
@@ -31,16 +37,28 @@ pub fn footprints_overlap(a: &State<f64>, b: &State<f64>) -> bool {
                         (lo.min(p), hi.max(p))
                     })
             };
-            let ((a0, a1), (b0, b1)) = (project(&ca), project(&cb));
+            let ((a0, a1), (b0, b1)) = (project(&self.corners), project(&other.corners));
             if a1 < b0 || b1 < a0 {
                 return false;
             }
         }
+        true
     }
-    true
 }
 
-fn point_segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+/// The four corners of a car's footprint at state `s` (centre `s[0], s[1]`, heading `s[2]`).
+pub fn corners(s: &State<f64>) -> [(f64, f64); 4] {
+    Footprint::at(s).corners
+}
+
+/// Whether two footprints overlap (separating-axis test on the four edge normals).
+pub fn footprints_overlap(a: &State<f64>, b: &State<f64>) -> bool {
+    // Their circumscribed circles apart, they cannot.
+    footprint_gap_at_least(a, b) <= 0.0 && Footprint::at(a).overlaps(&Footprint::at(b))
+}
+
+/// The squared distance from `p` to the segment from `a` to `b`.
+fn point_segment_distance2(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let len2 = dx * dx + dy * dy;
     let s = if len2 < 1e-18 {
@@ -48,25 +66,69 @@ fn point_segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
     } else {
         (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
     };
-    ((p.0 - a.0 - s * dx).powi(2) + (p.1 - a.1 - s * dy).powi(2)).sqrt()
+    (p.0 - a.0 - s * dx).powi(2) + (p.1 - a.1 - s * dy).powi(2)
 }
 
 /// The distance between two footprints: 0 when they touch or overlap, else the shortest distance
 /// between the rectangles (for convex shapes apart, a corner of one to an edge of the other).
 pub fn footprint_gap(a: &State<f64>, b: &State<f64>) -> f64 {
-    if footprints_overlap(a, b) {
+    let (fa, fb) = (Footprint::at(a), Footprint::at(b));
+    if footprint_gap_at_least(a, b) <= 0.0 && fa.overlaps(&fb) {
         return 0.0;
     }
-    let (ca, cb) = (corners(a), corners(b));
+    let (ca, cb) = (&fa.corners, &fb.corners);
     let mut best = f64::INFINITY;
-    for (from, to) in [(&ca, &cb), (&cb, &ca)] {
+    for (from, to) in [(ca, cb), (cb, ca)] {
         for &p in from {
             for i in 0..4 {
-                best = best.min(point_segment_distance(p, to[i], to[(i + 1) % 4]));
+                best = best.min(point_segment_distance2(p, to[i], to[(i + 1) % 4]));
             }
         }
     }
-    best
+    // The square root of the least square is the least distance (the root is monotone).
+    best.sqrt()
+}
+
+/// Half the diagonal of a footprint: every point of a car's footprint lies within this of its
+/// centre (rounded up: √(0.15² + 0.075²) / 2 = 0.0838525…).
+pub const HALF_DIAGONAL: f64 = 0.083853;
+const _: () =
+    assert!(4.0 * HALF_DIAGONAL * HALF_DIAGONAL >= CAR_LENGTH * CAR_LENGTH + CAR_WIDTH * CAR_WIDTH);
+
+/// A lower bound on [`footprint_gap`], cheap: the centres' distance less two half-diagonals (each
+/// footprint lies within that circle around its centre). A minimum over samples skips a sample
+/// whose bound is no less than the least gap so far: the same minimum, at the same sample.
+pub fn footprint_gap_at_least(a: &State<f64>, b: &State<f64>) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1]) - 2.0 * HALF_DIAGONAL
+}
+
+/// The least of `measure(i)` over the samples `0..n` and the first sample where it is least, as a
+/// plain scan finds them (None if no sample is less than ∞; NaN is never least), visiting the
+/// samples in the order of `bound(i)`, a lower bound on `measure(i)`, and stopping where the bound
+/// passes the least found: a few exact measures where most samples are far apart.
+pub fn least_by_bound(
+    n: usize,
+    bound: impl Fn(usize) -> f64,
+    measure: impl Fn(usize) -> f64,
+) -> Option<(usize, f64)> {
+    let mut order: Vec<(f64, usize)> = (0..n).map(|i| (bound(i), i)).collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut least: Option<(usize, f64)> = None;
+    for (b, i) in order {
+        let so_far = least.map_or(f64::INFINITY, |l| l.1);
+        if b > so_far {
+            break;
+        }
+        let m = measure(i);
+        let better = match least {
+            None => m < f64::INFINITY,
+            Some((j, l)) => m < l || (m == l && i < j),
+        };
+        if better {
+            least = Some((i, m));
+        }
+    }
+    least
 }
 
 /// Going on past a drive's end is followed every this many seconds (a car at top speed moves a
@@ -81,6 +143,28 @@ pub fn going_on(s: &State<f64>, t: f64) -> State<f64> {
         s[2],
         s[3],
     ]
+}
+
+/// The smallest footprint gap of two cars going on from `human` and `other` as they are (heading
+/// and speed held) over the next `ahead` seconds, followed every [`COAST_STEP`] (∞ for 0 s).
+pub fn min_gap_going_on(human: &State<f64>, other: &State<f64>, ahead: f64) -> f64 {
+    let n = (ahead / COAST_STEP).round() as usize;
+    let at = |k: usize| {
+        let t = (k + 1) as f64 * COAST_STEP;
+        (going_on(human, t), going_on(other, t))
+    };
+    least_by_bound(
+        n,
+        |k| {
+            let (h, o) = at(k);
+            footprint_gap_at_least(&h, &o)
+        },
+        |k| {
+            let (h, o) = at(k);
+            footprint_gap(&h, &o)
+        },
+    )
+    .map_or(f64::INFINITY, |(_, g)| g)
 }
 
 /// The state a fraction `s` ∈ [0, 1] of the way from `a` to `b`.
@@ -107,11 +191,13 @@ pub fn min_gap(human: &[State<f64>], other: &[State<f64>]) -> f64 {
 
 /// The smallest footprint gap of two motions already sampled by [`motion`].
 pub fn min_gap_along(human: &[State<f64>], other: &[State<f64>]) -> f64 {
-    human
-        .iter()
-        .zip(other)
-        .map(|(h, o)| footprint_gap(h, o))
-        .fold(f64::INFINITY, f64::min)
+    let n = human.len().min(other.len());
+    least_by_bound(
+        n,
+        |i| footprint_gap_at_least(&human[i], &other[i]),
+        |i| footprint_gap(&human[i], &other[i]),
+    )
+    .map_or(f64::INFINITY, |(_, least)| least)
 }
 
 /// Whether a drive is bad whatever the taste, as the personas see it: over the continuous
@@ -152,6 +238,48 @@ mod tests {
         // A crossing car (perpendicular) in front: its side at y = 0.0375 + 0.1.
         let across = [0.0, 0.075 + 0.0375 + 0.1, 0.0, 0.5];
         assert!((footprint_gap(&a, &across) - 0.1).abs() < 1e-12);
+    }
+
+    /// The bound never exceeds the gap, so the skipping minimum is the plain one, at random poses
+    /// from touching to far apart.
+    #[test]
+    fn the_cheap_bound_is_a_lower_bound_and_skipping_keeps_the_minimum() {
+        let mut rng = crate::rng::Stream::new(7, crate::rng::Purpose::Planner, 0);
+        let mut pose = |spread: f64| -> State<f64> {
+            [
+                rng.uniform_in(-spread, spread),
+                rng.uniform_in(-spread, spread),
+                rng.uniform_in(-3.2, 3.2),
+                0.5,
+            ]
+        };
+        for spread in [0.1, 0.3, 1.0] {
+            let (a, b): (Vec<_>, Vec<_>) = (0..200).map(|_| (pose(spread), pose(spread))).unzip();
+            for (x, y) in a.iter().zip(&b) {
+                assert!(footprint_gap_at_least(x, y) <= footprint_gap(x, y) + 1e-12);
+            }
+            let plain = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| footprint_gap(x, y))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(min_gap_along(&a, &b), plain);
+            // The first sample where it is least, as the plain scan finds it, ties included.
+            let gaps: Vec<f64> = a.iter().zip(&b).map(|(x, y)| footprint_gap(x, y)).collect();
+            let first = gaps.iter().position(|&g| g == plain);
+            let found = least_by_bound(
+                gaps.len(),
+                |i| footprint_gap_at_least(&a[i], &b[i]),
+                |i| gaps[i],
+            );
+            assert_eq!(found.map(|f| f.0), first);
+            let ties = [3.0, 1.0, 2.0, 1.0, f64::NAN];
+            assert_eq!(
+                least_by_bound(5, |i| ties[i] - 1.0, |i| ties[i]),
+                Some((1, 1.0))
+            );
+            assert_eq!(least_by_bound(2, |_| f64::NAN, |_| f64::INFINITY), None);
+        }
     }
 
     #[test]

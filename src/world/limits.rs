@@ -30,6 +30,12 @@ pub const START_GAP: f64 = 0.168;
 /// a drive that passes nearer is a near miss (the picture's `x near miss`, the same distance).
 pub const CLEAR_MARGIN: f64 = 0.03;
 
+/// How long past a planned drive's end (seconds) it keeps clear of the other car, both going on
+/// as they end, where some drive does (`world.clear_ahead`'s default, journal format 8 on): a
+/// drive that is clear for its second but ends on course to touch (the picture's `! touch +…s`)
+/// was rated 1–2 of 7 by each of three people at the terminal (docs/results.md).
+pub const CLEAR_AHEAD: f64 = 1.0;
+
 const _: () = assert!(START_GAP * START_GAP >= CAR_LENGTH * CAR_LENGTH + CAR_WIDTH * CAR_WIDTH);
 /// Penalty weight K.
 pub const PENALTY: f64 = 1e5;

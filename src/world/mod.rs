@@ -80,8 +80,9 @@ pub struct World {
     /// measured suggestion (docs/results.md, "A clear margin").
     pub clear_margin: f64,
     /// Seconds past the drive's end over which that drive also keeps clear (and `clear_margin`
-    /// away) with both cars going on as they end, heading and speed held (`world.clear_ahead`; 0,
-    /// the default: the drive's own second). The picture's `! touch +…s` looks 1 s ahead.
+    /// away) where some drive does, with both cars going on as they end, heading and speed held
+    /// (`world.clear_ahead`, journal format 8 on: [`limits::CLEAR_AHEAD`]; 0 before, the drive's
+    /// own second). The picture's `! touch +…s` looks as far.
     pub clear_ahead: f64,
     /// Whether the road world's prior also knows [`road_features::SHAPE_SIGNS`]
     /// (`world.shape_signs`, journal format 7 on). No effect in `paper` and `road-6`.
@@ -100,7 +101,7 @@ impl Default for World {
             keep_on_road: true,
             keep_body_on_road: true,
             clear_margin: 0.0,
-            clear_ahead: 0.0,
+            clear_ahead: limits::CLEAR_AHEAD,
             shape_signs: true,
         }
     }

@@ -333,17 +333,15 @@ pub fn trajectory_features<T: Scalar>(
     ]
 }
 
+/// Where the collision feature stands among the road world's features (the fifth).
+pub const COLLISION_FEATURE: usize = 4;
+
 /// q*, the collision feature's soft minimum over the steps of the closest approach q (1: the
-/// footprints touch; feature 5 is exp(−q*/2)): how the planner's clear margin pushes a drive out
-/// of contact, where the footprint gap is flat (`crate::plan::plan_drive`).
-pub fn soft_closest_approach<T: Scalar>(
-    human: &[State<T>; HORIZON + 1],
-    other: &[State<T>; HORIZON + 1],
-) -> T {
-    let q: [T; HORIZON] = std::array::from_fn(|t| {
-        closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1]).q()
-    });
-    soft_min(&q, COLLISION_SOFTMIN)
+/// footprints touch), from the feature φ₅ = exp(−q*/2) itself: q* = −2 ln φ₅. How the planner's
+/// clearance pushes a drive out of contact, where the footprint gap is flat
+/// (`crate::plan::plan_drive`).
+pub fn soft_closest_approach<T: Scalar>(phi: &[T; ROAD_FEATURES]) -> T {
+    phi[COLLISION_FEATURE].ln() * -2.0
 }
 
 /// Smallest distance between the two cars' centres over the continuous motion (for checks and

@@ -80,7 +80,8 @@ pub struct WorldSection {
     /// before contact alone (0, the default: contact alone). See [`World::clear_margin`].
     pub clear_margin: f64,
     /// Seconds past the drive's end over which it keeps clear too, both cars going on as they
-    /// end (0, the default: the drive's own second). See [`World::clear_ahead`].
+    /// end (1 from journal format 8; 0 before, the drive's own second). See
+    /// [`World::clear_ahead`].
     pub clear_ahead: f64,
     /// Whether the road world's prior also knows the signs of a taste's shape, lanes ≥ 0 and
     /// speed deviation ≤ 0 (true from journal format 7; false before, when it knew five signs).
@@ -99,7 +100,7 @@ impl Default for WorldSection {
             keep_on_road: true,
             keep_body_on_road: true,
             clear_margin: 0.0,
-            clear_ahead: 0.0,
+            clear_ahead: super::limits::CLEAR_AHEAD,
             shape_signs: true,
         }
     }
