@@ -165,7 +165,8 @@ impl Config {
     /// cacb60b^): the paper's world and w_true, single-start planning, the logistic model with
     /// β = 30 and a 10 % lapse. Formats 2–4: the road-6 w_true; formats ≤ 4: one chain; formats
     /// ≤ 5: the squared roughness, and planned drives kept off the other car only; formats ≤ 6: a
-    /// prior of five signs, and the drive kept on the road by its centre.
+    /// prior of five signs, and the drive kept on the road by its centre; formats ≤ 7: the drive
+    /// kept clear for its own second only.
     pub fn defaults_of_format(format: u32) -> Config {
         let mut cfg = Config::default();
         if format < 2 {

@@ -382,17 +382,22 @@ fn polish_clear(
     let mut ranked = pool.to_vec();
     ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
     let grid = robust_starts(bounds, None);
-    let starts: Vec<&[Control<f64>; HORIZON]> = ranked
+    let mut starts: Vec<&[Control<f64>; HORIZON]> = Vec::new();
+    let manoeuvres = 1 + STEER_SHAPES.len() * ACCEL_LEVELS.len();
+    for u in ranked
         .iter()
         .take(POLISHED)
         .chain(clear.iter().take(POLISHED))
         .map(|(u, _)| u)
         // Zero controls and the manoeuvres of `robust_starts`, without its random starts.
-        .chain(
-            grid.iter()
-                .take(1 + STEER_SHAPES.len() * ACCEL_LEVELS.len()),
-        )
-        .collect();
+        .chain(grid.iter().take(manoeuvres))
+    {
+        // The pool holds the grid's starts too: each start once, so that the polished are
+        // distinct drives.
+        if !starts.contains(&u) {
+            starts.push(u);
+        }
+    }
     // In parallel, kept in the starts' order (the same drive on any threads).
     let mut screened: Vec<Plan> = starts
         .par_iter()
@@ -441,7 +446,10 @@ pub fn touches(world: &World, scenario: &Scenario, u: &[Control<f64>; HORIZON]) 
 }
 
 /// What the car drives for w: [`plan_robust`], with contact a hard limit in the `road` world, and
-/// leaving the road one too where the world says so (`World::keep_on_road`, journal format 6 on).
+/// leaving the road one too where the world says so (`World::keep_on_road`, journal format 6 on);
+/// first of all, where the world asks (`World::clear_ahead`, 1 s from journal format 8, and
+/// `World::clear_margin`), keeping clear of the other car past the drive's end and by a margin,
+/// found by [`polish_clear`].
 /// A reward is a preference, not a safety case: a learned reward that weighs speed well above
 /// collision may prefer to graze the other car (measured: 4 of 100 sporty-persona rewards did in
 /// `overtake-slow-car`), and one that dislikes the outer lanes may prefer to leave the road
@@ -867,7 +875,12 @@ mod tests {
     /// The clearance's search drives c·w (c > 0) as it drives w, whatever the scale of the
     /// iterations' absolute tolerances: from the same pool, three rewards drawn from the normal
     /// and four times them choose the same drive in every built-in scenario where the best drive
-    /// ends on course to touch.
+    /// ends on course to touch. Four, a power of two, scales w/‖w‖ without rounding, so the test
+    /// sees the scale alone (without the normalisation it fails: the iterations' absolute
+    /// tolerances stop at other drives). Rounding alone is not so harmless: with three times
+    /// them, the drives of one reward of the three differ by up to 0.026 road units and 7 % of
+    /// reward (`overtake-slow-car`), a search that ends on the clearance's edge (measured
+    /// 2026-12-24; left as it is).
     #[test]
     fn the_clearance_search_drives_a_scaled_reward_as_the_reward() {
         let world = World::road();

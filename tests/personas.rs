@@ -1,7 +1,7 @@
 //! Simulated people who judge the picture, through the real binary: after 20 answers in the road
-//! world, each persona rates the learned reward's trajectories above the perturbations' (the
-//! paper's Sec. VII result), and every persona's learned reward, driven by `plan_drive`, keeps its
-//! hard rules in every scenario. (docs/results.md's table holds the 10-run figures.)
+//! world, the first three personas rate the learned reward's trajectories above the
+//! perturbations' (the paper's Sec. VII result), and each one's learned reward, driven by
+//! `plan_drive`, keeps its hard rules in every scenario; the whole cast is listed and runs as arms. (docs/results.md's table holds the 10-run figures.)
 
 mod common;
 use common::*;

@@ -149,7 +149,8 @@ impl Rule {
             Rule::NoContact => seen.contact(),
             Rule::StayOnRoad => seen.off_road,
             Rule::NoReversing => seen.reversing,
-            Rule::NoContactAhead => seen.contact_ahead(),
+            // As bad as touching, not worse: a drive that touches breaks `NoContact` alone.
+            Rule::NoContactAhead => seen.contact_ahead() && !seen.contact(),
         }
     }
 

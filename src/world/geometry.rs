@@ -111,7 +111,11 @@ pub fn least_by_bound(
     bound: impl Fn(usize) -> f64,
     measure: impl Fn(usize) -> f64,
 ) -> Option<(usize, f64)> {
-    let mut order: Vec<(f64, usize)> = (0..n).map(|i| (bound(i), i)).collect();
+    // A NaN bound says nothing: visited first.
+    let mut order: Vec<(f64, usize)> = (0..n)
+        .map(|i| (bound(i), i))
+        .map(|(b, i)| (if b.is_nan() { f64::NEG_INFINITY } else { b }, i))
+        .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut least: Option<(usize, f64)> = None;
     for (b, i) in order {
@@ -279,6 +283,12 @@ mod tests {
                 Some((1, 1.0))
             );
             assert_eq!(least_by_bound(2, |_| f64::NAN, |_| f64::INFINITY), None);
+            // A NaN bound is no bound: its sample is still measured.
+            let bounds = [0.0, f64::NAN];
+            assert_eq!(
+                least_by_bound(2, |i| bounds[i], |i| [5.0, 1.0][i]),
+                Some((1, 1.0))
+            );
         }
     }
 

@@ -77,7 +77,7 @@ pub struct World {
     /// The gap (road units) the drive planned for a reward in the road world keeps from the other
     /// car where some drive found does, before mere contact (`world.clear_margin`; 0, the
     /// default: contact alone). [`limits::CLEAR_MARGIN`], the picture's "near miss", is the
-    /// measured suggestion (docs/results.md, "A clear margin").
+    /// measured suggestion (docs/results.md, "Keeping clear").
     pub clear_margin: f64,
     /// Seconds past the drive's end over which that drive also keeps clear (and `clear_margin`
     /// away) where some drive does, with both cars going on as they end, heading and speed held
