@@ -656,6 +656,44 @@ mod tests {
         }
     }
 
+    /// The road world's reward has the exact gradient, its collision and gap looking a second
+    /// past the end too (`world.features_ahead`), where the cars end close.
+    #[test]
+    fn features_ahead_gradient_matches_finite_differences() {
+        let world = World {
+            features_ahead: 1.0,
+            ..World::road()
+        };
+        let w = [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4, -0.05, 0.1, -0.15, 0.25];
+        let s = scenario();
+        let u: Vec<f64> = (0..N).map(|i| 0.3 * ((i as f64) * 1.7).sin()).collect();
+        let flat = |u: &[f64]| -> [Control<f64>; HORIZON] {
+            std::array::from_fn(|t| [u[2 * t], u[2 * t + 1]])
+        };
+        let plain = World::road();
+        assert_ne!(
+            reward_of(&world, &s, &w, &flat(&u)),
+            reward_of(&plain, &s, &w, &flat(&u)),
+            "the second ahead counts here"
+        );
+        let (r, g) = reward_and_gradient(&world, &s, &w, &u);
+        assert!((r - reward_of(&world, &s, &w, &flat(&u))).abs() < 1e-12);
+        for i in 0..N {
+            let h = 1e-6;
+            let mut p = u.clone();
+            p[i] += h;
+            let mut m = u.clone();
+            m[i] -= h;
+            let fd = (reward_of(&world, &s, &w, &flat(&p)) - reward_of(&world, &s, &w, &flat(&m)))
+                / (2.0 * h);
+            assert!(
+                (g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                "{i}: {} vs {fd}",
+                g[i]
+            );
+        }
+    }
+
     /// The clear margin's penalised objective (road world, your car passing near the other car
     /// with its body over the edge) has the exact gradient too.
     #[test]

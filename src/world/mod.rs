@@ -84,6 +84,11 @@ pub struct World {
     /// (`world.clear_ahead`, journal format 8 on: [`limits::CLEAR_AHEAD`]; 0 before, the drive's
     /// own second). The picture's `! touch +…s` looks as far.
     pub clear_ahead: f64,
+    /// Seconds past the drive's end that the road world's collision and gap features also look
+    /// over, both cars going on as they end (`world.features_ahead`; 0, the default: the drive's
+    /// own second). With it a reward can say "not ending on course to touch", which the drive's
+    /// second alone cannot.
+    pub features_ahead: f64,
     /// Whether the road world's prior also knows [`road_features::SHAPE_SIGNS`]
     /// (`world.shape_signs`, journal format 7 on). No effect in `paper` and `road-6`.
     pub shape_signs: bool,
@@ -102,6 +107,7 @@ impl Default for World {
             keep_body_on_road: true,
             clear_margin: 0.0,
             clear_ahead: limits::CLEAR_AHEAD,
+            features_ahead: 0.0,
             shape_signs: true,
         }
     }
@@ -212,12 +218,18 @@ impl World {
             WorldModel::Road => pad(&road_features::trajectory_features(
                 &self.road,
                 self.roughness,
+                self.features_ahead,
                 human,
                 other,
             )),
             WorldModel::RoadSix => {
-                let f =
-                    road_features::trajectory_features(&self.road, self.roughness, human, other);
+                let f = road_features::trajectory_features(
+                    &self.road,
+                    self.roughness,
+                    self.features_ahead,
+                    human,
+                    other,
+                );
                 let first: [T; road_features::ROAD6_FEATURES] = std::array::from_fn(|i| f[i]);
                 pad(&first)
             }

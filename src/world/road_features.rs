@@ -19,7 +19,9 @@
 //!    two L × W footprints (L = 0.15, W = 0.075), passing through gives q* = 0, i.e. 1. The soft minimum
 //!    (`q* ≤ min q_t`) can fall below 0: the feature can exceed 1, up to 5^(1/8) ≈ 1.223. A and C
 //!    are the distances at which the footprints touch: L and W when the cars are aligned, more
-//!    when the human car is turned (see [`closest_approach`]).
+//!    when the human car is turned (see [`closest_approach`]). With `world.features_ahead` = s
+//!    > 0 the soft minimum also takes the s seconds after the end, both cars going on as they
+//!    end (gap too; [`trajectory_features`]).
 //! 6. speed deviation: mean ((v − 0.5)/0.5)²: 0 at a moderate 0.5, 1 stopped or at top speed.
 //! 7. left lane: mean exp(−(x − c_left)²/2σ²), c_left = −0.13, the left-hand lane's term of
 //!    "lanes": 1 driving the left lane's centre all along, 0 elsewhere.
@@ -276,11 +278,22 @@ pub fn soft_min<T: Scalar>(q: &[T], tau: f64) -> T {
     q[k] - sum.ln() * tau
 }
 
+/// Where a car at `s` is `t` seconds later going on as it is, heading and speed held (exact for
+/// dual numbers too; [`super::geometry::going_on`] in f64).
+pub fn going_on<T: Scalar>(s: &State<T>, t: f64) -> State<T> {
+    let (sin, cos) = s[2].sin_cos();
+    [s[0] + s[3] * cos * t, s[1] + s[3] * sin * t, s[2], s[3]]
+}
+
 /// Φ of the human trajectory `human` (x₀ … x_T) beside the other car's `other` (x₀ … x_T): all
-/// ten features (a `road-6` world reads the first six).
+/// ten features (a `road-6` world reads the first six). With `ahead` > 0 seconds
+/// (`world.features_ahead`), collision and gap also look at the `ahead` seconds after the end,
+/// both cars going on as they end ([`going_on`]): one more straight stretch of motion for the
+/// soft minima, the motion that the picture's `! touch +…s` and `world.clear_ahead` follow.
 pub fn trajectory_features<T: Scalar>(
     road: &Road,
     roughness: Roughness,
+    ahead: f64,
     human: &[State<T>; HORIZON + 1],
     other: &[State<T>; HORIZON + 1],
 ) -> [T; ROAD_FEATURES] {
@@ -312,11 +325,29 @@ pub fn trajectory_features<T: Scalar>(
         let brake = (h[3] - prev[3]) * (1.0 / ROUGH_SPEED);
         rough += roughness.cost(turn) + roughness.cost(brake);
     }
-    let approach: [Approach<T>; HORIZON] =
-        std::array::from_fn(|t| closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1]));
-    let q = approach.map(|p| p.q());
+    // The steps' closest approaches, and with `ahead` the stretch after the end.
+    let mut approach = [None; HORIZON + 1];
+    for (t, slot) in approach.iter_mut().take(HORIZON).enumerate() {
+        *slot = Some(closest_point(
+            &human[t],
+            &human[t + 1],
+            &other[t],
+            &other[t + 1],
+        ));
+    }
+    if ahead > 0.0 {
+        let (h, o) = (&human[HORIZON], &other[HORIZON]);
+        approach[HORIZON] = Some(closest_point(
+            h,
+            &going_on(h, ahead),
+            o,
+            &going_on(o, ahead),
+        ));
+    }
+    let approach: Vec<Approach<T>> = approach.into_iter().flatten().collect();
+    let q: Vec<T> = approach.iter().map(|p| p.q()).collect();
     let collision = (soft_min(&q, COLLISION_SOFTMIN) * -0.5).exp();
-    let gaps = approach.map(|p| p.gap());
+    let gaps: Vec<T> = approach.iter().map(|p| p.gap()).collect();
     let gap = (soft_min(&gaps, GAP_SOFTMIN) * (1.0 / (GAP_UNIT * CAR_LENGTH))).tanh();
     let n = 1.0 / HORIZON as f64;
     [
@@ -401,15 +432,38 @@ mod tests {
         let human: [State<f64>; HORIZON + 1] =
             std::array::from_fn(|t| [0.0, 0.4 * t as f64, FRAC_PI_2, 2.0]);
         let other = [[0.0, 0.6, FRAC_PI_2, 0.0]; HORIZON + 1];
-        let f = trajectory_features(&road, Roughness::Absolute, &human, &other);
+        let f = trajectory_features(&road, Roughness::Absolute, 0.0, &human, &other);
         assert!(f[4] > 0.9, "{}", f[4]);
         // Beside it in the next lane, the same motion is far from contact.
         let beside: [State<f64>; HORIZON + 1] =
             std::array::from_fn(|t| [0.13, 0.4 * t as f64, FRAC_PI_2, 2.0]);
-        let g = trajectory_features(&road, Roughness::Absolute, &beside, &other);
+        let g = trajectory_features(&road, Roughness::Absolute, 0.0, &beside, &other);
         assert!(g[4] < 0.3, "{}", g[4]);
         assert!(min_centre_distance(&human, &other) < 1e-9);
         assert!((min_centre_distance(&beside, &other) - 0.13).abs() < 1e-9);
+    }
+
+    #[test]
+    fn looking_ahead_sees_an_end_on_course_to_touch() {
+        // Your car stops in the lane of an oncoming car that ends 0.4 ahead at speed 0.4: clear
+        // over the drive, on course to touch within the second after it.
+        let road = Road::default();
+        let human = straight(0.0, 0.0, 0.0);
+        let other: [State<f64>; HORIZON + 1] =
+            std::array::from_fn(|t| [0.0, 0.4 + 0.08 * (HORIZON - t) as f64, -FRAC_PI_2, 0.4]);
+        let own = trajectory_features(&road, Roughness::Absolute, 0.0, &human, &other);
+        let ahead = trajectory_features(&road, Roughness::Absolute, 1.0, &human, &other);
+        assert!(own[4] < 0.05, "clear over the drive: {}", own[4]);
+        assert!(
+            ahead[4] > 1.0,
+            "passing through within the second: {}",
+            ahead[4]
+        );
+        assert!(ahead[9] < 0.01 && own[9] > 0.5, "{} {}", ahead[9], own[9]);
+        // The other features do not look ahead.
+        for i in [0, 1, 2, 3, 5, 6, 7, 8] {
+            assert_eq!(own[i], ahead[i]);
+        }
     }
 
     #[test]
@@ -417,7 +471,7 @@ mod tests {
         let road = Road::default();
         let h = straight(0.0, 0.0, 0.5);
         let o = straight(0.13, 5.0, 0.5);
-        let f = trajectory_features(&road, Roughness::Absolute, &h, &o);
+        let f = trajectory_features(&road, Roughness::Absolute, 0.0, &h, &o);
         let c2 = 1.0 / (2.0 * 0.0325f64.powi(2));
         assert!((f[1] - (1.0 + 2.0 * (-c2 * 0.13f64.powi(2)).exp())).abs() < 1e-12);
         assert!((f[2] - 0.5).abs() < 1e-12);
@@ -429,7 +483,13 @@ mod tests {
         let inside = s * (1.0f64 + (-(0.195 - 0.0375) / s).exp()).ln();
         assert!(f[0] > 0.0 && f[0] < 2.0 * inside / 0.13 + 1e-3);
         // Speed deviation: stopped or at top speed costs 1.
-        let stopped = trajectory_features(&road, Roughness::Absolute, &straight(0.0, 0.0, 0.0), &o);
+        let stopped = trajectory_features(
+            &road,
+            Roughness::Absolute,
+            0.0,
+            &straight(0.0, 0.0, 0.0),
+            &o,
+        );
         assert!((stopped[5] - 1.0).abs() < 1e-12);
     }
 
@@ -448,8 +508,9 @@ mod tests {
             }
             h
         };
-        let rough =
-            |r: Roughness, turns: &[f64]| trajectory_features(&road, r, &turning(turns), &o)[8];
+        let rough = |r: Roughness, turns: &[f64]| {
+            trajectory_features(&road, r, 0.0, &turning(turns), &o)[8]
+        };
         let e = ROUGH_SMOOTHING;
         let one = ((1.0f64 + e * e).sqrt() - e) / 5.0;
         assert!((rough(Roughness::Absolute, &[0.2]) - one).abs() < 1e-12);

@@ -53,6 +53,8 @@ pub const FRICTION: Range = Range::closed(0.0, 10.0);
 pub const CLEAR_MARGIN: Range = Range::closed(0.0, 0.15);
 /// Seconds past a planned drive's end it keeps clear over: none up to 2 s.
 pub const CLEAR_AHEAD: Range = Range::closed(0.0, 2.0);
+/// Seconds past a drive's end that collision and gap also look over: none up to 2 s.
+pub const FEATURES_AHEAD: Range = Range::closed(0.0, 2.0);
 
 /// `[world]` as written (unchecked).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,6 +85,10 @@ pub struct WorldSection {
     /// end (1 from journal format 8; 0 before, the drive's own second). See
     /// [`World::clear_ahead`].
     pub clear_ahead: f64,
+    /// Seconds past the drive's end that the road world's collision and gap features also look
+    /// over, both cars going on as they end (0, the default: the drive's own second). See
+    /// [`World::features_ahead`].
+    pub features_ahead: f64,
     /// Whether the road world's prior also knows the signs of a taste's shape, lanes ≥ 0 and
     /// speed deviation ≤ 0 (true from journal format 7; false before, when it knew five signs).
     /// See [`World::shape_signs`].
@@ -101,6 +107,7 @@ impl Default for WorldSection {
             keep_body_on_road: true,
             clear_margin: 0.0,
             clear_ahead: super::limits::CLEAR_AHEAD,
+            features_ahead: 0.0,
             shape_signs: true,
         }
     }
@@ -122,6 +129,7 @@ impl WorldSection {
         within("friction", self.friction, FRICTION)?;
         within("clear_margin", self.clear_margin, CLEAR_MARGIN)?;
         within("clear_ahead", self.clear_ahead, CLEAR_AHEAD)?;
+        within("features_ahead", self.features_ahead, FEATURES_AHEAD)?;
         let roughness = Roughness::parse(&self.roughness).ok_or_else(|| {
             SettingError::new(
                 "roughness",
@@ -143,6 +151,7 @@ impl WorldSection {
             keep_body_on_road: self.keep_body_on_road,
             clear_margin: self.clear_margin,
             clear_ahead: self.clear_ahead,
+            features_ahead: self.features_ahead,
             shape_signs: self.shape_signs,
         })
     }
