@@ -19,9 +19,9 @@
 //!    two L × W footprints (L = 0.15, W = 0.075), passing through gives q* = 0, i.e. 1. The soft minimum
 //!    (`q* ≤ min q_t`) can fall below 0: the feature can exceed 1, up to 5^(1/8) ≈ 1.223. A and C
 //!    are the distances at which the footprints touch: L and W when the cars are aligned, more
-//!    when the human car is turned (see [`closest_approach`]). With `world.features_ahead` = s
-//!    > 0 the soft minimum also takes the s seconds after the end, both cars going on as they
-//!    end (gap too; [`trajectory_features`]).
+//!    when the human car is turned (see [`closest_approach`]). With a positive
+//!    `world.features_ahead` the soft minimum also takes that many seconds after the end, both
+//!    cars going on as they end (gap too; [`trajectory_features`]).
 //! 6. speed deviation: mean ((v − 0.5)/0.5)²: 0 at a moderate 0.5, 1 stopped or at top speed.
 //! 7. left lane: mean exp(−(x − c_left)²/2σ²), c_left = −0.13, the left-hand lane's term of
 //!    "lanes": 1 driving the left lane's centre all along, 0 elsewhere.
