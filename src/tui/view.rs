@@ -3,7 +3,7 @@
 use super::app::{App, Overlay, Screen};
 use super::explain::describe_difference;
 use super::lane_plot::{LanePlot, X_RANGE, y_range};
-use super::picture::Happenings;
+use super::picture::{Happenings, SpeedReadout};
 use crate::likert::Condition;
 use crate::world::Road;
 use ratatui::Frame;
@@ -188,11 +188,16 @@ impl PlotPane<'_> {
         );
         let t = self.step as f64 * self.step_seconds;
         let state = if self.playing { ">" } else { " " };
+        let seen = Happenings::up_to(&road, self.human, self.other, self.step, X_RANGE);
         frame.render_widget(
-            Paragraph::new(format!("o you r other {state}t={t:.1}s")),
+            Paragraph::new(legend_line(
+                &seen.other.speed,
+                state,
+                t,
+                usize::from(legend.width),
+            )),
             legend,
         );
-        let seen = Happenings::up_to(&road, self.human, self.other, self.step, X_RANGE);
         frame.render_widget(
             Paragraph::new(seen.human.speed.line(usize::from(speed.width))),
             speed,
@@ -206,6 +211,21 @@ impl PlotPane<'_> {
             Paragraph::new(seen.note(&road, self.step_seconds)).style(style),
             note,
         );
+    }
+}
+
+/// `o you r other v 0.60->0.22  t=1.0s`: the key, the other car's speed at the start and at the
+/// step shown (an oncoming car that slows, a car ahead that brakes), and the time; without the
+/// speed where `width` is too narrow for it.
+fn legend_line(other: &SpeedReadout, state: &str, t: f64, width: usize) -> String {
+    let long = format!(
+        "o you r other v {:.2}->{:.2} {state}t={t:.1}s",
+        other.start, other.end
+    );
+    if long.chars().count() <= width {
+        long
+    } else {
+        format!("o you r other {state}t={t:.1}s")
     }
 }
 
@@ -499,7 +519,7 @@ pub const PLOT_LEGEND: [&str; 11] = [
     "     the edge, and where the cars come closest",
     "X your car where the cars first touch; x the other car then",
     "< > ^ v  a car beyond a side, the top or the bottom",
-    "One vertical scale for every plot: top speed fills ~3/4.",
+    "One vertical scale for all plots (top speed ~3/4). r other v: its speed.",
     "Notes: touch 0.6s (contact), near miss, ! touch +0.4s (0.4 s after the end,",
     "if both go on as they end), on / over edge, off road, reverses, stops.",
 ];
