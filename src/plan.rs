@@ -76,7 +76,14 @@ fn objective_and_gradient(
     let mut r = reward(w, &phi);
     if let Some((clear, limit)) = margin {
         use crate::world::clearance::{beyond_edges, min_gap};
-        let q = crate::world::road_features::soft_closest_approach(&phi);
+        // Over the drive's steps, whatever `world.features_ahead` adds to φ₅: the seconds after
+        // the end are `clear.ahead`'s, in the footprint gap below. (Read off φ₅ where it holds
+        // the steps alone, as journals of format 8 drove: the same value up to rounding.)
+        let q = if world.features_ahead > 0.0 {
+            crate::world::road_features::drive_closest_approach(&human, &other)
+        } else {
+            crate::world::road_features::soft_closest_approach(&phi)
+        };
         // Out of the contact ellipse (where the gap is flat), then out to the margin; and inside
         // the painted edges as `limit` reads them.
         let edge = match limit {
@@ -657,7 +664,8 @@ mod tests {
     }
 
     /// The road world's reward has the exact gradient, its collision and gap looking a second
-    /// past the end too (`world.features_ahead`), where the cars end close.
+    /// past the end too (`world.features_ahead`), where the cars end on course to touch: an
+    /// oncoming car in your lane, your car braking.
     #[test]
     fn features_ahead_gradient_matches_finite_differences() {
         let world = World {
@@ -665,16 +673,33 @@ mod tests {
             ..World::road()
         };
         let w = [-0.35, 0.35, 0.1, 0.3, -0.7, -0.4, -0.05, 0.1, -0.15, 0.25];
-        let s = scenario();
-        let u: Vec<f64> = (0..N).map(|i| 0.3 * ((i as f64) * 1.7).sin()).collect();
+        let s = Scenario {
+            human_start: [0.01, 0.0, FRAC_PI_2 + 0.05, 0.5],
+            other_start: [0.0, 1.6, -FRAC_PI_2, 0.8],
+            other_controls: [[0.0, 0.8]; HORIZON],
+        };
+        let u: Vec<f64> = (0..N)
+            .map(|i| {
+                if i % 2 == 1 {
+                    -0.8
+                } else {
+                    0.1 * (i as f64).sin()
+                }
+            })
+            .collect();
         let flat = |u: &[f64]| -> [Control<f64>; HORIZON] {
             std::array::from_fn(|t| [u[2 * t], u[2 * t + 1]])
         };
-        let plain = World::road();
-        assert_ne!(
-            reward_of(&world, &s, &w, &flat(&u)),
-            reward_of(&plain, &s, &w, &flat(&u)),
-            "the second ahead counts here"
+        let phi = |world: &World| {
+            let other = s.other_trajectory(world);
+            world.features(&s.human_trajectory(world, &flat(&u)).states, &other.states)
+        };
+        let (own, ahead) = (phi(&World::road()), phi(&world));
+        assert!(
+            own[4] < 0.1 && ahead[4] > 0.5,
+            "clear for the drive, on course to touch after it: {} {}",
+            own[4],
+            ahead[4]
         );
         let (r, g) = reward_and_gradient(&world, &s, &w, &u);
         assert!((r - reward_of(&world, &s, &w, &flat(&u))).abs() < 1e-12);

@@ -61,6 +61,7 @@ fn out_of_range_settings_are_refused_with_file_line_and_key() {
         ("world", "clear_margin", "0.5"),
         ("world", "clear_margin", "-0.01"),
         ("world", "clear_ahead", "3"),
+        ("world", "features_ahead", "-1"),
         ("oracle", "queries", "99999999999999"),
         ("oracle", "relative_every", "99999999999999"),
         ("oracle", "relative_every", "-1"),

@@ -618,6 +618,47 @@ fn a_format_7_journal_verifies_with_the_clearance_of_its_day() {
     the_format_decides(7, "clear_ahead", 0.0.into());
 }
 
+/// A session whose collision and gap look a second ahead (`world.features_ahead = 1`) records
+/// the key, and verifies as it asked; the same journal read with the drive's own second (the key
+/// set to 0, or gone) does not: ψ is recomputed with the header's world.
+#[test]
+fn a_session_that_looks_ahead_verifies_as_it_asked() {
+    let dir = temp_dir("journal-features-ahead");
+    let cfg = dir.join("ahead.toml");
+    std::fs::write(&cfg, "[world]\nfeatures_ahead = 1.0\n").expect("config");
+    let journal = dir.join("s.jsonl");
+    let out = run(&[
+        "oracle",
+        "--config",
+        cfg.to_str().expect("utf-8"),
+        "--queries",
+        "3",
+        "--session",
+        journal.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let path = journal.to_str().expect("utf-8").to_string();
+    let lines = lines_of(&path);
+    assert!(lines[0].contains("\"features_ahead\":1.0"), "{}", lines[0]);
+    let ok = run(&["replay", "--verify", &path]);
+    assert!(ok.status.success(), "{}{}", stdout(&ok), stderr(&ok));
+    let zero = |v: &mut serde_json::Value| v["config"]["world"]["features_ahead"] = 0.0.into();
+    let gone = |v: &mut serde_json::Value| {
+        if let Some(world) = v["config"]["world"].as_object_mut() {
+            world.remove("features_ahead");
+        }
+    };
+    type HeaderEdit<'a> = &'a dyn Fn(&mut serde_json::Value);
+    let changes: [(&str, HeaderEdit); 2] = [("zero", &zero), ("gone", &gone)];
+    for (name, change) in changes {
+        let mut edited = lines.clone();
+        edited[0] = edit(&lines[0], |v| change(v));
+        let p = write(&dir, &format!("{name}.jsonl"), &edited);
+        let bad = run(&["replay", "--verify", &p]);
+        assert_eq!(bad.status.code(), Some(1), "{name}: {}", stdout(&bad));
+    }
+}
+
 /// A format 6 journal's prior knew five signs: it verifies as it was written, and the same lines
 /// labelled format 7 (whose prior also knows lanes ≥ 0 and speed deviation ≤ 0) do not, until
 /// the header names `shape_signs = false`.

@@ -352,6 +352,27 @@ mod tests {
         assert!(s.rate(&off, &mut rng) > 1);
     }
 
+    /// A drive that touches breaks `NoContact` alone, even when it also ends on course to
+    /// touch: the look-ahead persona counts it as bad as touching, not worse.
+    #[test]
+    fn touching_and_ending_on_course_to_touch_breaks_one_rule() {
+        let p = Persona {
+            taste: Taste::LookAhead,
+            noise: 0.0,
+        };
+        // Side by side in one lane, the other car a little ahead, both going on the same way.
+        let beside = Seen::watch(&Road::default(), &straight(0.0, 0.5), &straight(0.02, 0.5));
+        assert!(beside.contact() && beside.contact_ahead());
+        assert_eq!(p.broken(&beside), vec![Rule::NoContact]);
+        // Clear over the drive, on course to touch after it: `NoContactAhead` alone.
+        let ahead: Vec<State<f64>> = (0..6)
+            .map(|t| [0.0, 0.6 - 0.08 * t as f64, -FRAC_PI_2, 0.4])
+            .collect();
+        let closing = Seen::watch(&Road::default(), &straight(0.0, 0.0), &ahead);
+        assert!(!closing.contact() && closing.contact_ahead());
+        assert_eq!(p.broken(&closing), vec![Rule::NoContactAhead]);
+    }
+
     #[test]
     fn ratings_follow_the_score_and_noise_flips_close_calls_only() {
         let p = Persona {

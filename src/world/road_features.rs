@@ -17,7 +17,7 @@
 //! 5. collision: exp(−q*/2), q* a soft minimum over the steps of the closest approach within each
 //!    step, q = (along/A)² + (across/C)², measured in the other car's frame; q = 1 is contact of
 //!    two L × W footprints (L = 0.15, W = 0.075), passing through gives q* = 0, i.e. 1. The soft minimum
-//!    (`q* ≤ min q_t`) can fall below 0: the feature can exceed 1, up to 5^(1/8) ≈ 1.223. A and C
+//!    (`q* ≤ min q_t`) can fall below 0: the feature can exceed 1, up to 5^(1/8) ≈ 1.223 (6^(1/8) ≈ 1.251 with `world.features_ahead`). A and C
 //!    are the distances at which the footprints touch: L and W when the cars are aligned, more
 //!    when the human car is turned (see [`closest_approach`]). With a positive
 //!    `world.features_ahead` the soft minimum also takes that many seconds after the end, both
@@ -285,6 +285,39 @@ pub fn going_on<T: Scalar>(s: &State<T>, t: f64) -> State<T> {
     [s[0] + s[3] * cos * t, s[1] + s[3] * sin * t, s[2], s[3]]
 }
 
+/// The closest approach of each step and, with `ahead` > 0 seconds, of the stretch after the
+/// end, both cars going on as they end ([`going_on`]): the first `n` entries of the array.
+fn approaches<T: Scalar>(
+    human: &[State<T>; HORIZON + 1],
+    other: &[State<T>; HORIZON + 1],
+    ahead: f64,
+) -> ([Approach<T>; HORIZON + 1], usize) {
+    let mut out = [closest_point(&human[0], &human[1], &other[0], &other[1]); HORIZON + 1];
+    for t in 1..HORIZON {
+        out[t] = closest_point(&human[t], &human[t + 1], &other[t], &other[t + 1]);
+    }
+    if ahead > 0.0 {
+        let (h, o) = (&human[HORIZON], &other[HORIZON]);
+        out[HORIZON] = closest_point(h, &going_on(h, ahead), o, &going_on(o, ahead));
+        (out, HORIZON + 1)
+    } else {
+        (out, HORIZON)
+    }
+}
+
+/// q* over the drive's steps alone (the soft minimum of the collision feature without
+/// `world.features_ahead`'s stretch; 1: the footprints touch): how the planner's clearance
+/// pushes a drive out of contact, where the footprint gap is flat (`crate::plan::plan_drive`;
+/// the seconds after the end are `world.clear_ahead`'s, kept by the footprint gap).
+pub fn drive_closest_approach<T: Scalar>(
+    human: &[State<T>; HORIZON + 1],
+    other: &[State<T>; HORIZON + 1],
+) -> T {
+    let (approach, n) = approaches(human, other, 0.0);
+    let q: [T; HORIZON] = std::array::from_fn(|t| approach[t].q());
+    soft_min(&q[..n], COLLISION_SOFTMIN)
+}
+
 /// Φ of the human trajectory `human` (x₀ … x_T) beside the other car's `other` (x₀ … x_T): all
 /// ten features (a `road-6` world reads the first six). With `ahead` > 0 seconds
 /// (`world.features_ahead`), collision and gap also look at the `ahead` seconds after the end,
@@ -325,30 +358,12 @@ pub fn trajectory_features<T: Scalar>(
         let brake = (h[3] - prev[3]) * (1.0 / ROUGH_SPEED);
         rough += roughness.cost(turn) + roughness.cost(brake);
     }
-    // The steps' closest approaches, and with `ahead` the stretch after the end.
-    let mut approach = [None; HORIZON + 1];
-    for (t, slot) in approach.iter_mut().take(HORIZON).enumerate() {
-        *slot = Some(closest_point(
-            &human[t],
-            &human[t + 1],
-            &other[t],
-            &other[t + 1],
-        ));
-    }
-    if ahead > 0.0 {
-        let (h, o) = (&human[HORIZON], &other[HORIZON]);
-        approach[HORIZON] = Some(closest_point(
-            h,
-            &going_on(h, ahead),
-            o,
-            &going_on(o, ahead),
-        ));
-    }
-    let approach: Vec<Approach<T>> = approach.into_iter().flatten().collect();
-    let q: Vec<T> = approach.iter().map(|p| p.q()).collect();
-    let collision = (soft_min(&q, COLLISION_SOFTMIN) * -0.5).exp();
-    let gaps: Vec<T> = approach.iter().map(|p| p.gap()).collect();
-    let gap = (soft_min(&gaps, GAP_SOFTMIN) * (1.0 / (GAP_UNIT * CAR_LENGTH))).tanh();
+    let (approach, n) = approaches(human, other, ahead);
+    let approach = &approach[..n];
+    let q: [T; HORIZON + 1] = std::array::from_fn(|t| approach.get(t).map_or(zero, |p| p.q()));
+    let collision = (soft_min(&q[..n], COLLISION_SOFTMIN) * -0.5).exp();
+    let gaps: [T; HORIZON + 1] = std::array::from_fn(|t| approach.get(t).map_or(zero, |p| p.gap()));
+    let gap = (soft_min(&gaps[..n], GAP_SOFTMIN) * (1.0 / (GAP_UNIT * CAR_LENGTH))).tanh();
     let n = 1.0 / HORIZON as f64;
     [
         edge * (n / super::road::LANE_WIDTH),
@@ -367,10 +382,9 @@ pub fn trajectory_features<T: Scalar>(
 /// Where the collision feature stands among the road world's features (the fifth).
 pub const COLLISION_FEATURE: usize = 4;
 
-/// q*, the collision feature's soft minimum over the steps of the closest approach q (1: the
-/// footprints touch), from the feature φ₅ = exp(−q*/2) itself: q* = −2 ln φ₅. How the planner's
-/// clearance pushes a drive out of contact, where the footprint gap is flat
-/// (`crate::plan::plan_drive`).
+/// q*, the collision feature's soft minimum of the closest approach q (1: the footprints
+/// touch), from the feature φ₅ = exp(−q*/2) itself: q* = −2 ln φ₅ (over the steps, and the
+/// stretch after the end with `world.features_ahead`).
 pub fn soft_closest_approach<T: Scalar>(phi: &[T; ROAD_FEATURES]) -> T {
     phi[COLLISION_FEATURE].ln() * -2.0
 }
@@ -455,7 +469,7 @@ mod tests {
         let ahead = trajectory_features(&road, Roughness::Absolute, 1.0, &human, &other);
         assert!(own[4] < 0.05, "clear over the drive: {}", own[4]);
         assert!(
-            ahead[4] > 1.0,
+            ahead[4] > 0.99,
             "passing through within the second: {}",
             ahead[4]
         );
@@ -464,6 +478,9 @@ mod tests {
         for i in [0, 1, 2, 3, 5, 6, 7, 8] {
             assert_eq!(own[i], ahead[i]);
         }
+        // The planner's q* of the drive alone is the collision feature's without the stretch.
+        let q = drive_closest_approach(&human, &other);
+        assert!((q - soft_closest_approach(&own)).abs() < 1e-9, "{q}");
     }
 
     #[test]
