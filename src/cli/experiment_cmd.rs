@@ -322,7 +322,7 @@ pub fn run(args: &ExperimentArgs) -> Result<i32, CliError> {
         // they are stopped here, and the runs talking to them are dropped as cancelled.
         let _ = ctrlc::set_handler(move || {
             cancel.store(true, Ordering::Relaxed);
-            drivepref::teacher::exec::stop_all();
+            drivepref::teacher::exec::stop_all_interrupted();
         });
     }
     let mut pool = rayon::ThreadPoolBuilder::new();

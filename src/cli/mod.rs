@@ -82,6 +82,12 @@ pub fn main() -> i32 {
     match result {
         Ok(code) => code,
         Err(CliError::ClosedPipe) => CliError::ClosedPipe.exit_code(),
+        // The teacher died because Ctrl-C stopped it (the handler's thread may not have ended
+        // the process yet): the run ends as the interrupt would have.
+        Err(CliError::Teacher(_)) if drivepref::teacher::exec::interrupted() => {
+            eprintln!("stopped by Ctrl-C");
+            130
+        }
         Err(e) => {
             eprintln!("error: {e}");
             e.exit_code()

@@ -270,7 +270,7 @@ fn start_teaching(cfg: &ValidConfig, engine: &Elicitation) -> Result<Teaching, C
         // An external teacher runs in a process group of its own, out of the terminal's reach:
         // SIGINT and SIGTERM stop it here, then end the run as the signal would have.
         let _ = ctrlc::set_handler(|| {
-            drivepref::teacher::exec::stop_all();
+            drivepref::teacher::exec::stop_all_interrupted();
             std::process::exit(130);
         });
     }

@@ -127,6 +127,23 @@ fn kill_group(pgid: i32) {
     }
 }
 
+/// Set by [`stop_all_interrupted`]: the run was interrupted, so a teacher's death that follows is
+/// the interrupt's doing, not the teacher's fault.
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// [`stop_all`] for a SIGINT or SIGTERM: first marks the run interrupted ([`interrupted`]), so that
+/// a thread that then finds its teacher killed reports the interrupt (exit 130), whichever thread
+/// ends the process first.
+pub fn stop_all_interrupted() {
+    INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
+    stop_all();
+}
+
+/// Whether [`stop_all_interrupted`] has run.
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
+}
+
 /// Stop every external teacher's process group now: for a SIGINT or SIGTERM handler, so that a
 /// teacher (which is in a group of its own, out of the terminal's reach) never outlives the run.
 /// The runs talking to them then fail at their next read or write.
