@@ -668,7 +668,7 @@ fn the_picture_shows_time_speed_and_the_body() {
                         "passes_behind" => {
                             assert!(
                                 pane_a.contains("v 0.80->0.80 fast")
-                                    || pane_a.contains("speed 0.80->0.80, mean 0.80 fast"),
+                                    || pane_a.contains("speed 0.80->0.80 mean 0.80 fast"),
                                 "{tag}\n{s}"
                             );
                             assert!(

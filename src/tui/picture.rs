@@ -67,6 +67,10 @@ pub struct CarHappenings {
     pub speed: SpeedReadout,
 }
 
+/// The longest speed line with the mean, for speeds in [0, 1]:
+/// `speed 0.00->0.00 mean 0.00 moderate`.
+pub const LONG_SPEED_LINE: usize = 35;
+
 /// What the speed readout under a plot says.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpeedReadout {
@@ -87,17 +91,20 @@ impl SpeedReadout {
         }
     }
 
-    /// `v 0.50->0.62 moderate`, with the mean where `width` allows.
+    /// `v 0.50->0.62 moderate`, or `speed 0.50->0.62 mean 0.55 moderate` in a pane of at least
+    /// [`LONG_SPEED_LINE`] columns: whether the mean is shown depends on the width alone, so
+    /// that A's and B's lines read alike.
     pub fn line(&self, width: usize) -> String {
         let short = format!("v {:.2}->{:.2} {}", self.start, self.end, self.word());
         let long = format!(
-            "speed {:.2}->{:.2}, mean {:.2} {}",
+            "speed {:.2}->{:.2} mean {:.2} {}",
             self.start,
             self.end,
             self.mean,
             self.word()
         );
-        if long.chars().count() <= width {
+        // A negative speed (reversing) can make the long line longer still: short then.
+        if width >= LONG_SPEED_LINE && long.chars().count() <= width {
             long
         } else {
             short
@@ -293,6 +300,33 @@ pub(crate) mod tests {
     use super::*;
     use crate::world::HORIZON;
     use std::f64::consts::FRAC_PI_2;
+
+    /// Whether a speed line shows the mean depends on the pane's width alone (A's and B's alike):
+    /// every speed in [0, 1] fits [`LONG_SPEED_LINE`], and one column less shows none.
+    #[test]
+    fn the_speed_line_form_depends_on_the_width_alone() {
+        for start in [0.0, 0.2, 0.98, 1.0] {
+            for end in [0.0, 0.43, 1.0] {
+                for mean in [0.1, 0.5, 0.97, 1.0] {
+                    let s = SpeedReadout { start, end, mean };
+                    let long = s.line(LONG_SPEED_LINE);
+                    assert!(
+                        long.starts_with("speed ") && long.contains(" mean "),
+                        "{long}"
+                    );
+                    assert!(long.chars().count() <= LONG_SPEED_LINE, "{long}");
+                    assert!(s.line(LONG_SPEED_LINE - 1).starts_with("v "));
+                }
+            }
+        }
+        let reversing = SpeedReadout {
+            start: 0.5,
+            end: -0.05,
+            mean: 0.5,
+        };
+        assert!(reversing.line(LONG_SPEED_LINE).starts_with("v "));
+        assert!(reversing.line(60).starts_with("speed "));
+    }
 
     /// A car driving straight up the road from (x, y0), `per_step` road units per step (its
     /// speed state consistent with dt = 0.2).
