@@ -92,7 +92,7 @@ fn objective_and_gradient(
             Limit::Contact => lift::<D>(f64::NEG_INFINITY),
         } + CLEAR_AIM;
         // In the reward's own scale, so that c·w (c > 0) drives as w does.
-        let k = CLEAR_PENALTY * w.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let k = CLEAR_PENALTY * crate::reward::norm(w);
         for short in [
             lift::<D>(CLEAR_Q) - q,
             lift::<D>(clear.margin + CLEAR_AIM) - min_gap(&human, &other, clear.ahead),
@@ -384,7 +384,7 @@ fn polish_clear(
     };
     // Searched for w/‖w‖ (the iterations' tolerances are absolute), so that c·w (c > 0) drives
     // as w does; drives are compared by w's reward.
-    let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = crate::reward::norm(w);
     let unit: Weights = std::array::from_fn(|i| if norm > 0.0 { w[i] / norm } else { w[i] });
     let mut ranked = pool.to_vec();
     ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
@@ -641,19 +641,20 @@ mod tests {
         let world = World::default();
         let w = [-0.1, 0.16, -0.11, 0.87, -0.44, 0.0, 0.0, 0.0, 0.0, 0.0];
         let u: Vec<f64> = (0..N).map(|i| 0.3 * ((i as f64) * 1.7).sin()).collect();
-        let (r, g) = reward_and_gradient(&world, &scenario(), &w, &u);
-        let flat = |u: &[f64]| -> [Control<f64>; HORIZON] {
-            std::array::from_fn(|t| [u[2 * t], u[2 * t + 1]])
-        };
-        assert!((r - reward_of(&world, &scenario(), &w, &flat(&u))).abs() < 1e-12);
+        assert_exact_gradient(&world, &scenario(), &w, &u);
+    }
+
+    /// [`reward_and_gradient`] at `u` gives [`reward_of`] and its central finite differences.
+    fn assert_exact_gradient(world: &World, s: &Scenario, w: &Weights, u: &[f64]) {
+        let (r, g) = reward_and_gradient(world, s, w, u);
+        assert!((r - reward_of(world, s, w, &unflat(u))).abs() < 1e-12);
         for i in 0..N {
             let h = 1e-6;
-            let mut p = u.clone();
+            let mut p = u.to_vec();
             p[i] += h;
-            let mut m = u.clone();
+            let mut m = u.to_vec();
             m[i] -= h;
-            let fd = (reward_of(&world, &scenario(), &w, &flat(&p))
-                - reward_of(&world, &scenario(), &w, &flat(&m)))
+            let fd = (reward_of(world, s, w, &unflat(&p)) - reward_of(world, s, w, &unflat(&m)))
                 / (2.0 * h);
             assert!(
                 (g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
@@ -687,12 +688,12 @@ mod tests {
                 }
             })
             .collect();
-        let flat = |u: &[f64]| -> [Control<f64>; HORIZON] {
-            std::array::from_fn(|t| [u[2 * t], u[2 * t + 1]])
-        };
         let phi = |world: &World| {
             let other = s.other_trajectory(world);
-            world.features(&s.human_trajectory(world, &flat(&u)).states, &other.states)
+            world.features(
+                &s.human_trajectory(world, &unflat(&u)).states,
+                &other.states,
+            )
         };
         let (own, ahead) = (phi(&World::road()), phi(&world));
         assert!(
@@ -701,22 +702,7 @@ mod tests {
             own[4],
             ahead[4]
         );
-        let (r, g) = reward_and_gradient(&world, &s, &w, &u);
-        assert!((r - reward_of(&world, &s, &w, &flat(&u))).abs() < 1e-12);
-        for i in 0..N {
-            let h = 1e-6;
-            let mut p = u.clone();
-            p[i] += h;
-            let mut m = u.clone();
-            m[i] -= h;
-            let fd = (reward_of(&world, &s, &w, &flat(&p)) - reward_of(&world, &s, &w, &flat(&m)))
-                / (2.0 * h);
-            assert!(
-                (g[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
-                "{i}: {} vs {fd}",
-                g[i]
-            );
-        }
+        assert_exact_gradient(&world, &s, &w, &u);
     }
 
     /// The clear margin's penalised objective (road world, your car passing near the other car

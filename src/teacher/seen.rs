@@ -84,12 +84,15 @@ impl Seen {
                 dx * w[0][2].cos() + dy * w[0][2].sin() < -1e-9
             });
         let steps = human.len().saturating_sub(1).max(1) as f64;
-        let right = road.lane_centres[road.lane_centres.len() - 1];
-        let right_lane_offset = human
-            .iter()
-            .map(|s| ((s[0] - right).abs() / LANE_WIDTH).min(1.0))
-            .sum::<f64>()
-            / human.len().max(1) as f64;
+        // Mean distance of the centre from the lane centre `c`, in lane widths (0 … 1).
+        let offset_from = |c: f64| {
+            human
+                .iter()
+                .map(|s| ((s[0] - c).abs() / LANE_WIDTH).min(1.0))
+                .sum::<f64>()
+                / human.len().max(1) as f64
+        };
+        let right_lane_offset = offset_from(road.lane_centres[road.lane_centres.len() - 1]);
         let heading_change = human
             .windows(2)
             .map(|w| (w[1][2] - w[0][2]).abs())
@@ -114,12 +117,7 @@ impl Seen {
             })
             .count() as f64
             / n;
-        let middle = road.lane_centres[road.lane_centres.len() / 2];
-        let middle_lane_offset = human
-            .iter()
-            .map(|s| ((s[0] - middle).abs() / LANE_WIDTH).min(1.0))
-            .sum::<f64>()
-            / human.len().max(1) as f64;
+        let middle_lane_offset = offset_from(road.lane_centres[road.lane_centres.len() / 2]);
         let gap_ahead = match (human.last(), other.last()) {
             (Some(h), Some(o)) => min_gap_going_on(h, o, LOOK_AHEAD),
             _ => f64::INFINITY,

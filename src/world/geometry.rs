@@ -141,12 +141,7 @@ pub const COAST_STEP: f64 = 0.025;
 
 /// Where a car at `s` is `t` seconds later going on as it is, heading and speed held.
 pub fn going_on(s: &State<f64>, t: f64) -> State<f64> {
-    [
-        s[0] + s[3] * s[2].cos() * t,
-        s[1] + s[3] * s[2].sin() * t,
-        s[2],
-        s[3],
-    ]
+    super::road_features::going_on(s, t)
 }
 
 /// The smallest footprint gap of two cars going on from `human` and `other` as they are (heading

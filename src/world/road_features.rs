@@ -278,8 +278,8 @@ pub fn soft_min<T: Scalar>(q: &[T], tau: f64) -> T {
     q[k] - sum.ln() * tau
 }
 
-/// Where a car at `s` is `t` seconds later going on as it is, heading and speed held (exact for
-/// dual numbers too; [`super::geometry::going_on`] in f64).
+/// Where a car at `s` is `t` seconds later going on as it is, heading and speed held (for dual
+/// numbers too; [`super::geometry::going_on`] is this in f64).
 pub fn going_on<T: Scalar>(s: &State<T>, t: f64) -> State<T> {
     let (sin, cos) = s[2].sin_cos();
     [s[0] + s[3] * cos * t, s[1] + s[3] * sin * t, s[2], s[3]]
