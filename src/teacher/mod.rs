@@ -6,7 +6,7 @@
 //! use drivepref::teacher::{Taste, Teacher};
 //! assert_eq!(Teacher::parse("flip:0.1"), Ok(Teacher::Flip(0.1)));
 //! assert!(matches!(Teacher::parse("persona:smooth"), Ok(Teacher::Persona(_))));
-//! assert_eq!(Taste::ALL.len(), 9);
+//! assert_eq!(Taste::ALL.len(), 10);
 //! ```
 
 pub mod ceiling;

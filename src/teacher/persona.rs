@@ -40,10 +40,14 @@ pub enum Taste {
     /// that ends on course to touch the other car is as bad as touching it (as three people at
     /// the terminal rated it).
     LookAhead,
+    /// The left-hand lane, brisk (about 0.7 of top speed), a smooth ride and clear of the other
+    /// car: the taste of a person at the terminal (docs/results.md, seed 37) whose reward was
+    /// learned slow, because the clear options it was asked about were the braking ones.
+    BriskLeft,
 }
 
 impl Taste {
-    pub const ALL: [Taste; 9] = [
+    pub const ALL: [Taste; 10] = [
         Taste::Cautious,
         Taste::Sporty,
         Taste::LaneKeeper,
@@ -53,6 +57,7 @@ impl Taste {
         Taste::Leisurely,
         Taste::WideBerth,
         Taste::LookAhead,
+        Taste::BriskLeft,
     ];
     /// The personas of the first releases (docs/results.md, "What simulated people rate").
     pub const ORIGINAL: [Taste; 3] = [Taste::Cautious, Taste::Sporty, Taste::LaneKeeper];
@@ -68,6 +73,7 @@ impl Taste {
             Taste::Leisurely => "leisurely",
             Taste::WideBerth => "wide-berth",
             Taste::LookAhead => "look-ahead",
+            Taste::BriskLeft => "brisk-left",
         }
     }
 
@@ -125,6 +131,12 @@ impl Taste {
                  within a second (both going on as they end); then prefers the middle lane's \
                  centre (35 %), a gap of 0.1 to the other car over the drive and that second \
                  (30 %), a speed near 0.5 (20 %) and a heading along the road (15 %)"
+            }
+            Taste::BriskLeft => {
+                "never touches the other car or leaves the road; then prefers the left-hand \
+                 lane's centre (35 %), a speed near 0.7 (30 %), a smooth ride (20 %: few turns \
+                 and few speed changes, as the smooth persona counts them) and a gap of 0.1 to \
+                 the other car (15 %)"
             }
         }
     }
@@ -260,6 +272,13 @@ impl Persona {
                     + 0.20 * near(seen.mean_speed, 0.5, 0.4)
                     + 0.15 * heading(PI / 6.0)
             }
+            Taste::BriskLeft => {
+                0.35 * (1.0 - seen.left_lane_offset)
+                    + 0.30 * near(seen.mean_speed, 0.7, 0.4)
+                    + 0.10 * (1.0 - saturate(seen.heading_change, 0.1))
+                    + 0.10 * (1.0 - saturate(seen.speed_change, 0.15))
+                    + 0.15 * saturate(seen.min_gap, 0.1)
+            }
         }
     }
 
@@ -337,6 +356,23 @@ mod tests {
         assert_eq!(
             l.compare(&seen(0.065, 0.6), &seen(0.13, 0.6), &mut rng),
             Answer::B
+        );
+        // Brisk-left: the left lane over the middle one at the same speed; brisk over slow in
+        // the left lane; but not top speed over brisk.
+        let b = exact(Taste::BriskLeft);
+        // The other car in the right-hand lane, out of the way.
+        let clear = |x, v| Seen::watch(&Road::default(), &straight(x, v), &straight(0.13, 0.5));
+        assert_eq!(
+            b.compare(&clear(0.0, 0.7), &clear(-0.13, 0.7), &mut rng),
+            Answer::B
+        );
+        assert_eq!(
+            b.compare(&clear(-0.13, 0.3), &clear(-0.13, 0.7), &mut rng),
+            Answer::B
+        );
+        assert_eq!(
+            b.compare(&clear(-0.13, 0.7), &clear(-0.13, 1.0), &mut rng),
+            Answer::A
         );
         // Contact is never traded: a fast, touching car loses to a slow, free one.
         let touching = seen(-0.13, 0.9);

@@ -38,6 +38,8 @@ pub struct Seen {
     pub shares_lane: f64,
     /// Mean distance of the centre from the middle lane's centre, in lane widths (0 … 1).
     pub middle_lane_offset: f64,
+    /// Mean distance of the centre from the left-hand lane's centre, in lane widths (0 … 1).
+    pub left_lane_offset: f64,
     /// Smallest footprint gap over the [`LOOK_AHEAD`] seconds after the drive's end, both cars
     /// going on as they end, heading and speed held (0: the drive ends on course to touch; the
     /// picture's `! touch +…s`).
@@ -118,12 +120,14 @@ impl Seen {
             .count() as f64
             / n;
         let middle_lane_offset = offset_from(road.lane_centres[road.lane_centres.len() / 2]);
+        let left_lane_offset = offset_from(road.lane_centres[0]);
         let gap_ahead = match (human.last(), other.last()) {
             (Some(h), Some(o)) => min_gap_going_on(h, o, LOOK_AHEAD),
             _ => f64::INFINITY,
         };
         Seen {
             middle_lane_offset,
+            left_lane_offset,
             gap_ahead,
             right_lane_offset,
             heading_change,
@@ -213,5 +217,11 @@ mod tests {
         let beside = Seen::watch(&road, &straight(0.13, 0.0, 0.5), &oncoming);
         assert!(!beside.contact_ahead() && (beside.gap_ahead - 0.055).abs() < 1e-9);
         assert!((beside.middle_lane_offset - 1.0).abs() < 1e-12 && s.middle_lane_offset == 0.0);
+        // The left-hand lane's centre is a lane width to the left of the middle one.
+        assert!((s.left_lane_offset - 1.0).abs() < 1e-12);
+        let left = Seen::watch(&road, &straight(-0.13, 0.0, 0.5), &oncoming);
+        assert!(left.left_lane_offset.abs() < 1e-12);
+        let between = Seen::watch(&road, &straight(-0.065, 0.0, 0.5), &oncoming);
+        assert!((between.left_lane_offset - 0.5).abs() < 1e-12);
     }
 }
