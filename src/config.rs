@@ -201,6 +201,27 @@ impl Config {
         cfg
     }
 
+    /// The built-in scenarios a run of world `model` rates and measures in (the Likert phase,
+    /// the relative reward, the planner's check), as the program that wrote journal format
+    /// `format` had them. From format 9 the `road` world's `head-on-swerve` has its oncoming car
+    /// hold its speed (accelerator 0.6 against friction), as the scenario says; before, and in
+    /// the paper's world and `road-6` always (their presets reproduce earlier releases exactly),
+    /// that car had zero controls and slowed under friction, 0.6 to 0.22 over the second.
+    pub fn scenarios_of(
+        model: WorldModel,
+        format: u32,
+    ) -> Vec<crate::world::scenario::NamedScenario> {
+        let mut scenarios = crate::world::scenario_file::builtin_scenarios();
+        if format < 9 || model != WorldModel::Road {
+            for sc in &mut scenarios {
+                if sc.name == "head-on-swerve" {
+                    sc.scenario.other_controls = [[0.0, 0.0]; crate::world::HORIZON];
+                }
+            }
+        }
+        scenarios
+    }
+
     /// Read and parse a config file (not yet checked).
     pub fn load(path: &Path) -> Result<(Config, String), InputError> {
         let shown = path.display().to_string();
@@ -263,6 +284,33 @@ impl Config {
 mod tests {
     use super::*;
     use crate::reward::parse_weights;
+
+    /// `head-on-swerve`'s oncoming car holds its speed in the `road` world from format 9; it
+    /// coasts in earlier formats and, always, in the paper's world and `road-6`; the other nine
+    /// scenarios are the files' in every case.
+    #[test]
+    fn the_head_on_car_holds_its_speed_in_the_road_world_from_format_9() {
+        let accel = |model, format| {
+            let all = Config::scenarios_of(model, format);
+            assert_eq!(all.len(), 10);
+            let files = crate::world::scenario_file::builtin_scenarios();
+            for (a, b) in all.iter().zip(&files) {
+                assert_eq!(a.name, b.name);
+                if a.name != "head-on-swerve" {
+                    assert_eq!(a, b);
+                }
+            }
+            let h = all
+                .iter()
+                .find(|s| s.name == "head-on-swerve")
+                .expect("head-on");
+            h.scenario.other_controls.map(|u| u[1])
+        };
+        assert_eq!(accel(WorldModel::Road, 9), [0.6; 5]);
+        assert_eq!(accel(WorldModel::Road, 8), [0.0; 5]);
+        assert_eq!(accel(WorldModel::Paper, 9), [0.0; 5]);
+        assert_eq!(accel(WorldModel::RoadSix, 9), [0.0; 5]);
+    }
 
     fn shipped() -> (Config, String) {
         Config::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("config.toml")).expect("loads")

@@ -876,10 +876,11 @@ mod tests {
     }
 
     /// A person's learned reward ("the right lane, moderate, well clear", ten answers, seed 34)
-    /// brakes in the oncoming car's lane in `head-on-swerve`: clear for the drive's second, but
-    /// the cars meet 0.3 s after it (the picture's `! touch +0.3s`). Asked to keep clear for a
-    /// second more (`world.clear_ahead`, journal format 8's default), the car moves over to the
-    /// right lane at about the same reward.
+    /// brakes in the lane of an oncoming car that coasts (`head-on-swerve` as it was until
+    /// 2026-12-24, the other car's controls zero, so friction slows it to 0.22): clear for the
+    /// drive's second, but the cars meet 0.3 s after it (the picture's `! touch +0.3s`). Asked
+    /// to keep clear for a second more (`world.clear_ahead`, journal format 8's default), the car
+    /// moves over to the right lane at about the same reward.
     #[test]
     fn keeping_clear_ahead_moves_out_of_an_oncoming_car() {
         let careful = World::road();
@@ -890,7 +891,10 @@ mod tests {
         };
         let bounds = world.bounds();
         let settings = crate::query::SynthesisConfig::default().planner;
-        let s = &builtin("head-on-swerve");
+        let s = &Scenario {
+            other_controls: [[0.0, 0.0]; HORIZON],
+            ..builtin("head-on-swerve")
+        };
         let w = crate::reward::normalized(&[
             -0.269, 0.250, 0.026, 0.115, -0.393, -0.455, 0.165, 0.220, -0.091, 0.229,
         ])
@@ -919,6 +923,34 @@ mod tests {
             r_swerve <= r_brake && r_brake - r_swerve < 0.02,
             "{r_swerve} {r_brake}"
         );
+    }
+
+    /// In `head-on-swerve` the oncoming car holds its speed down your lane (its accelerator
+    /// against friction), as the scenario says: a reward that kept to its lane (a person's,
+    /// "the middle lane, moderate, never close", ten answers, seed 35, which braked to a stop
+    /// there when the car coasted) now swerves into the next lane and passes it clear.
+    #[test]
+    fn the_head_on_car_holds_its_speed_and_the_car_swerves() {
+        let world = World::road();
+        let bounds = world.bounds();
+        let settings = crate::query::SynthesisConfig::default().planner;
+        let s = &builtin("head-on-swerve");
+        let other = s.other_trajectory(&world).states;
+        assert!(other.iter().all(|x| (x[3] - 0.6).abs() < 1e-3), "{other:?}");
+        let w = crate::reward::normalized(&[
+            -0.260, 0.305, -0.014, 0.131, -0.256, -0.162, -0.336, -0.461, -0.045, 0.302,
+        ])
+        .expect("unit");
+        let drive = plan_drive(&world, &bounds, s, &w, &settings);
+        let human = s.human_trajectory(&world, &drive).states;
+        assert!(!touches(&world, s, &drive));
+        assert!(crate::world::clearance::min_gap(&human, &other, 1.0) > 0.0);
+        assert!(
+            human[HORIZON][0].abs() > 0.08,
+            "in another lane: {:?}",
+            human[HORIZON]
+        );
+        assert!(human[HORIZON][3] > 0.3, "not stopped: {:?}", human[HORIZON]);
     }
 
     /// The clearance's search drives c·w (c > 0) as it drives w, whatever the scale of the

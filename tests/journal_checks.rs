@@ -618,6 +618,46 @@ fn a_format_7_journal_verifies_with_the_clearance_of_its_day() {
     the_format_decides(7, "clear_ahead", 0.0.into());
 }
 
+/// A format 8 oracle journal rated in the built-in scenarios of its day, where
+/// `head-on-swerve`'s oncoming car coasted: it verifies and exports as it was written, and the
+/// same lines labelled format 9 (whose oncoming car holds its speed) do not verify. The journal is
+/// `oracle --seed 37 --teacher persona:brisk-left --queries 10 --likert` of format 8's last
+/// binary (33f9271).
+#[test]
+fn a_format_8_journal_verifies_in_the_scenarios_of_its_day() {
+    let dir = temp_dir("journal-format8-scenarios");
+    let text = lines_of("docs/examples/s-format8.jsonl");
+    assert!(text[0].contains("\"format\":8"), "{}", text[0]);
+    let phase = all_of(&text, "phase")
+        .into_iter()
+        .find(|&i| text[i].contains("head-on-swerve"))
+        .expect("a likert phase that records head-on-swerve");
+    let v: serde_json::Value = serde_json::from_str(&text[phase]).expect("json");
+    let head_on = v["scenarios"]
+        .as_array()
+        .expect("scenarios")
+        .iter()
+        .find(|sc| sc["name"] == "head-on-swerve")
+        .expect("head-on-swerve");
+    let accel = &head_on["scenario"]["other_controls"][0][1];
+    assert_eq!(accel.as_f64(), Some(0.0), "it coasted: {head_on}");
+    let as_written = write(&dir, "f8.jsonl", &text);
+    let (verify, export, first) = verdicts(&as_written);
+    assert_eq!((verify, export), (Some(0), Some(0)), "{first}");
+    let mut relabelled = text.clone();
+    relabelled[0] = edit(&text[0], |v| v["format"] = 9.into());
+    let path = write(&dir, "f9.jsonl", &relabelled);
+    let (verify, _, first) = verdicts(&path);
+    assert_eq!(verify, Some(1), "{first}");
+    assert!(first.contains("not the built-in ones"), "{first}");
+    // Interrupted before its Likert phase, `oracle --resume` rates in its day's scenarios too.
+    let cut = write(&dir, "cut.jsonl", &text[..phase]);
+    let resumed = run(&["oracle", "--resume", &cut]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    let (verify, export, first) = verdicts(&cut);
+    assert_eq!((verify, export), (Some(0), Some(0)), "{first}");
+}
+
 /// A session whose collision and gap look a second ahead (`world.features_ahead = 1`) records
 /// the key, and verifies as it asked; the same journal read with the drive's own second (the key
 /// set to 0, or gone) does not: ψ is recomputed with the header's world.

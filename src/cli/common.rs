@@ -169,6 +169,9 @@ pub struct Resumed {
     /// The Likert phase has begun, in these scenarios (None: an older journal's, unrecorded).
     pub likert_begun: bool,
     pub likert_scenarios: Option<Vec<drivepref::world::scenario::NamedScenario>>,
+    /// The journal's format: an oracle run goes on rating in its day's built-in scenarios
+    /// (`Config::scenarios_of_format`).
+    pub format: u32,
 }
 
 /// Read a journal, rebuild its posterior, and reopen it for appending. `mode` is the mode the
@@ -208,6 +211,7 @@ pub fn open_for_resume(path: &std::path::Path, mode: &str) -> Result<Resumed, In
         likert: opened.rebuilt.likert,
         likert_begun: opened.rebuilt.likert_begun,
         likert_scenarios: opened.rebuilt.likert_scenarios,
+        format: opened.journal.header.format,
     })
 }
 

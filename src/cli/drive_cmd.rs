@@ -9,7 +9,7 @@ use drivepref::elicit::EngineConfig;
 use drivepref::input_error::{InputError, ensure_regular_file, read_regular_text};
 use drivepref::reward::Weights;
 use drivepref::world::scenario::NamedScenario;
-use drivepref::world::scenario_file::{builtin_scenarios, parse_scenario};
+use drivepref::world::scenario_file::parse_scenario;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -110,8 +110,12 @@ fn reward(args: &DriveArgs) -> Result<Option<Reward>, CliError> {
 
 /// The scenarios of `--scenario`: a built-in one by name, else a file; without it, every
 /// built-in one.
-fn scenarios(arg: Option<&str>) -> Result<Vec<NamedScenario>, InputError> {
-    let builtin = builtin_scenarios();
+fn scenarios(
+    arg: Option<&str>,
+    model: drivepref::world::WorldModel,
+) -> Result<Vec<NamedScenario>, InputError> {
+    let builtin =
+        drivepref::config::Config::scenarios_of(model, drivepref::session::FORMAT_VERSION);
     let Some(a) = arg else {
         return Ok(builtin);
     };
@@ -202,11 +206,13 @@ fn print_text(args: &DriveArgs, r: &Reward, drives: &[Driven]) -> Result<(), Cli
 
 pub fn run(args: &DriveArgs) -> Result<i32, CliError> {
     // The scenario is checked first: a bad file is reported before a session is sampled.
-    let scenarios = scenarios(args.scenario.as_deref())?;
+    scenarios(args.scenario.as_deref(), drivepref::world::WorldModel::Road)?;
     let Some(r) = reward(args)? else {
         return Ok(1);
     };
     let cfg = &r.engine;
+    // The built-in scenarios of the reward's world (the paper's keeps its day's).
+    let scenarios = scenarios(args.scenario.as_deref(), cfg.world.model)?;
     let drives: Vec<Driven> = scenarios
         .iter()
         .map(|sc| drive(&cfg.world, &cfg.bounds, sc, &r.w, &cfg.synthesis.planner))

@@ -15,7 +15,6 @@ use drivepref::relative::RelativeReference;
 use drivepref::session::{Header, LikertRecord, NullLog, SessionLog};
 use drivepref::teacher::{Teaching, TeachingPlan};
 use drivepref::world::scenario::NamedScenario;
-use drivepref::world::scenario_file::builtin_scenarios;
 use serde_json::json;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -159,6 +158,8 @@ struct RunStart {
     likert_scenarios: Option<Vec<NamedScenario>>,
     /// The Likert ratings the resumed journal holds.
     rated: Vec<LikertRecord>,
+    /// The journal format the run is written in (a resumed journal's own).
+    format: u32,
 }
 
 pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
@@ -174,7 +175,8 @@ pub fn run(args: &OracleArgs) -> Result<i32, CliError> {
         None => start_new(args)?,
     };
     let mut teaching = start_teaching(&run.cfg, &run.engine)?;
-    let scenarios = builtin_scenarios();
+    // A resumed journal of an older format rates and measures in its day's scenarios.
+    let scenarios = drivepref::config::Config::scenarios_of(run.cfg.engine.world.model, run.format);
     let relative = {
         let e = run.engine.config();
         RelativeReference::new(
@@ -219,6 +221,7 @@ fn resume(path: &Path) -> Result<RunStart, CliError> {
         likert_begun: r.likert_begun,
         likert_scenarios: r.likert_scenarios,
         rated: r.likert,
+        format: r.format,
     })
 }
 
@@ -251,6 +254,7 @@ fn start_new(args: &OracleArgs) -> Result<RunStart, CliError> {
         likert_begun: false,
         likert_scenarios: None,
         rated: Vec::new(),
+        format: drivepref::session::FORMAT_VERSION,
     })
 }
 

@@ -5,7 +5,6 @@ use super::common::{EngineArgs, OracleOverrides, resolve};
 use clap::Args;
 use drivepref::input_error::InputError;
 use drivepref::plan_check::{REFERENCE_STARTS, plan_check};
-use drivepref::world::scenario_file::builtin_scenarios;
 use drivepref::world::{World, WorldModel};
 use std::io::Write;
 
@@ -45,7 +44,7 @@ pub fn run(args: &PlanCheckArgs) -> Result<i32, CliError> {
     let report = plan_check(
         &world,
         &world.bounds(),
-        &builtin_scenarios(),
+        &drivepref::config::Config::scenarios_of(model, drivepref::session::FORMAT_VERSION),
         args.weights,
         cfg.engine.seed,
         &cfg.engine.synthesis.planner,

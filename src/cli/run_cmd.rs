@@ -11,7 +11,7 @@ use drivepref::input_error::InputError;
 use drivepref::session::{Header, rebuild};
 use drivepref::tui::{self, app::App, worker::EngineTask};
 use drivepref::world::scenario::NamedScenario;
-use drivepref::world::scenario_file::{builtin_scenarios, load_scenario_dir};
+use drivepref::world::scenario_file::load_scenario_dir;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -50,10 +50,16 @@ pub fn stdout_is_terminal() -> bool {
     std::io::stdout().is_terminal()
 }
 
-fn scenarios(dir: &Option<PathBuf>) -> Result<Vec<NamedScenario>, InputError> {
+/// `--scenarios DIR`'s, else the built-in ones a session of `model` in journal format `format`
+/// rates in (`Config::scenarios_of`).
+fn scenarios(
+    dir: &Option<PathBuf>,
+    model: drivepref::world::WorldModel,
+    format: u32,
+) -> Result<Vec<NamedScenario>, InputError> {
     match dir {
         Some(d) => load_scenario_dir(d),
-        None => Ok(builtin_scenarios()),
+        None => Ok(drivepref::config::Config::scenarios_of(model, format)),
     }
 }
 
@@ -92,7 +98,11 @@ pub fn run(args: &RunArgs) -> Result<i32, CliError> {
     }
     let cfg = resolve(&engine_args, &OracleOverrides::default(), true)?;
     let plot = plot_style(&args.plot, cfg.tui.plot)?;
-    let scenarios = scenarios(&args.scenarios)?;
+    let scenarios = scenarios(
+        &args.scenarios,
+        cfg.engine.world.model,
+        drivepref::session::FORMAT_VERSION,
+    )?;
     let reference = match &args.prior {
         Some(p) => prior_comparisons(p)?,
         None => Vec::new(),
@@ -127,9 +137,18 @@ fn interact(
 }
 
 pub fn resume(args: &ResumeArgs) -> Result<i32, CliError> {
-    let scenarios = scenarios(&args.scenarios)?;
+    let from_dir = args
+        .scenarios
+        .as_deref()
+        .map(load_scenario_dir)
+        .transpose()?;
     require_terminal()?;
     let r = open_for_resume(&args.path, "run")?;
+    // Without --scenarios, the built-in ones of the journal's own format.
+    let scenarios = match from_dir {
+        Some(s) => s,
+        None => scenarios(&None, r.config.engine.world.model, r.format)?,
+    };
     let plot = plot_style(&args.plot, r.config.tui.plot)?;
     let total = r.config.tui.queries;
     let mut task = EngineTask::new(r.engine, Box::new(r.writer), total, scenarios, r.pending);

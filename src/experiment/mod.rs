@@ -24,7 +24,6 @@ use crate::relative::RelativeReference;
 use crate::reward::Weights;
 use crate::session::NullLog;
 use crate::teacher::{Rule, Teacher, Teaching, TeachingPlan};
-use crate::world::scenario_file::builtin_scenarios;
 use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -214,7 +213,10 @@ pub fn run_plan(plan: &Plan, cancel: &AtomicBool, progress: &(dyn Fn(Progress) +
             RelativeReference::new(
                 &a.engine.world,
                 &a.engine.bounds,
-                &builtin_scenarios(),
+                &crate::config::Config::scenarios_of(
+                    a.engine.world.model,
+                    crate::session::FORMAT_VERSION,
+                ),
                 &a.w_true,
                 &a.engine.synthesis.planner,
             )

@@ -41,7 +41,10 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// 8: the drive planned for a reward keeps clear of the other car for a second past its end too,
 /// both cars going on as they end, where some drive does (`world.clear_ahead`); a format 7
 /// journal is read with the drive's own second, as it drove.
-pub const FORMAT_VERSION: u32 = 8;
+/// 9: `head-on-swerve`'s oncoming car holds its speed (its accelerator against friction), as the
+/// scenario says; a format 8 oracle journal rates in the built-in scenarios of its day, where
+/// that car coasted (`config::Config::scenarios_of_format`).
+pub const FORMAT_VERSION: u32 = 9;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

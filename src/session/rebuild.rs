@@ -102,11 +102,13 @@ pub fn reference_of(header: &Header) -> Vec<Comparison> {
 pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
     let mut r = Rebuilt::empty();
     let format = journal.header.format;
-    // An oracle run rates in the built-in scenarios (`oracle --likert`, and the experiment's
-    // reference); a TUI session in those or in `run --scenarios DIR`'s, which the header does not
+    // An oracle run rates in the built-in scenarios of its format (`oracle --likert`, and the
+    // experiment's reference); a TUI session in those or in `run --scenarios DIR`'s, which the header does not
     // record (they are range-checked below).
-    let run_scenarios =
-        (journal.header.mode == "oracle").then(crate::world::scenario_file::builtin_scenarios);
+    let model = crate::world::WorldModel::parse(&journal.header.config.world.model)
+        .unwrap_or(crate::world::WorldModel::Road);
+    let run_scenarios = (journal.header.mode == "oracle")
+        .then(|| crate::config::Config::scenarios_of(model, format));
     let run_scenarios = run_scenarios.as_deref();
     for (line, ev) in &journal.events {
         let err = |m: String| InputError::new(source, m).at_line(*line);
