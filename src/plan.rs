@@ -78,7 +78,7 @@ fn objective_and_gradient(
         use crate::world::clearance::{beyond_edges, min_gap};
         // Over the drive's steps, whatever `world.features_ahead` adds to φ₅: the seconds after
         // the end are `clear.ahead`'s, in the footprint gap below. (Read off φ₅ where it holds
-        // the steps alone, as journals of format 8 drove: the same value up to rounding.)
+        // the steps alone, as journals of format 8 on drive: the same value up to rounding.)
         let q = if world.features_ahead > 0.0 {
             crate::world::road_features::drive_closest_approach(&human, &other)
         } else {

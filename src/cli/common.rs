@@ -170,7 +170,7 @@ pub struct Resumed {
     pub likert_begun: bool,
     pub likert_scenarios: Option<Vec<drivepref::world::scenario::NamedScenario>>,
     /// The journal's format: an oracle run goes on rating in its day's built-in scenarios
-    /// (`Config::scenarios_of_format`).
+    /// (`Config::scenarios_of`).
     pub format: u32,
 }
 

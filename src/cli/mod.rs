@@ -159,7 +159,8 @@ fn personas(args: &PersonasArgs) -> Result<i32, CliError> {
     }
     let world = drivepref::elicit::EngineConfig::default().world;
     let bounds = world.bounds();
-    let scenarios = drivepref::world::scenario_file::builtin_scenarios();
+    let scenarios =
+        drivepref::config::Config::scenarios_of(world.model, drivepref::session::FORMAT_VERSION);
     for taste in Taste::ALL {
         let persona = Persona {
             taste,

@@ -43,7 +43,7 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// journal is read with the drive's own second, as it drove.
 /// 9: `head-on-swerve`'s oncoming car holds its speed (its accelerator against friction), as the
 /// scenario says; a format 8 oracle journal rates in the built-in scenarios of its day, where
-/// that car coasted (`config::Config::scenarios_of_format`).
+/// that car coasted (`config::Config::scenarios_of`).
 pub const FORMAT_VERSION: u32 = 9;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.

@@ -105,10 +105,11 @@ pub fn rebuild(source: &str, journal: &Journal) -> Result<Rebuilt, InputError> {
     // An oracle run rates in the built-in scenarios of its format (`oracle --likert`, and the
     // experiment's reference); a TUI session in those or in `run --scenarios DIR`'s, which the header does not
     // record (they are range-checked below).
-    let model = crate::world::WorldModel::parse(&journal.header.config.world.model)
-        .unwrap_or(crate::world::WorldModel::Road);
-    let run_scenarios = (journal.header.mode == "oracle")
-        .then(|| crate::config::Config::scenarios_of(model, format));
+    // (A world this program does not know is the header's error, reported by `header_config`.)
+    let model = crate::world::WorldModel::parse(&journal.header.config.world.model);
+    let run_scenarios = model
+        .filter(|_| journal.header.mode == "oracle")
+        .map(|m| crate::config::Config::scenarios_of(m, format));
     let run_scenarios = run_scenarios.as_deref();
     for (line, ev) in &journal.events {
         let err = |m: String| InputError::new(source, m).at_line(*line);

@@ -56,7 +56,7 @@ pub struct ReplayView {
 impl ReplayView {
     /// The answered queries of a journal (undone ones skipped, as in the posterior), and its
     /// Likert ratings, each trajectory planned again for the weights recorded, in the scenarios
-    /// the phase recorded (older journals: the built-in ones).
+    /// the phase recorded (older journals: the built-in ones of their format).
     pub fn from_journal(
         world: &World,
         bounds: &Bounds,
@@ -100,8 +100,9 @@ impl ReplayView {
                     ..
                 } => scenarios = Some(sc.clone()),
                 Event::Likert(rec) => {
-                    let known = scenarios
-                        .get_or_insert_with(crate::world::scenario_file::builtin_scenarios);
+                    let known = scenarios.get_or_insert_with(|| {
+                        crate::config::Config::scenarios_of(world.model, journal.header.format)
+                    });
                     let (Some(sc), Some(condition)) = (
                         known.iter().find(|s| s.name == rec.scenario),
                         Condition::parse(&rec.condition),
