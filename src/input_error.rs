@@ -49,7 +49,15 @@ impl InputError {
 
     /// Convert a TOML error into one naming the line and the key it was found at.
     pub fn from_toml(source: &str, text: &str, err: &toml::de::Error) -> Self {
-        let message = err.message().trim().replace('\n', " ");
+        let mut message = err.message().trim().replace('\n', " ");
+        // TOML reads a bare word that starts like `true` or `false` as a misspelt boolean
+        // (`speed = fast`: "invalid boolean, expected `false`"), which says nothing of the word.
+        if message.starts_with("invalid boolean") {
+            message.push_str(
+                " (a bare word is read as true or false: write a number, true, false or a \
+                 \"quoted string\")",
+            );
+        }
         let mut out = InputError::new(source, message);
         if let Some(span) = err.span() {
             let line = line_of_offset(text, span.start);
@@ -182,6 +190,24 @@ mod tests {
         assert_eq!(line_of_key(text, "posterior", "restarts"), None);
         assert_eq!(line_of_offset(text, 0), 1);
         assert_eq!(line_of_offset(text, text.find("samples").unwrap()), 4);
+    }
+
+    /// A bare word is explained, whatever the value of the key should be.
+    #[test]
+    fn a_bare_word_is_explained() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Section {
+            speed: f64,
+        }
+        let text = "# a scenario\nspeed = fast\n";
+        let err = toml::from_str::<Section>(text).expect_err("a bare word");
+        let e = InputError::from_toml("s.toml", text, &err).to_string();
+        assert!(e.starts_with("s.toml:2: speed: invalid boolean"), "{e}");
+        assert!(
+            e.contains("write a number, true, false or a \"quoted string\""),
+            "{e}"
+        );
     }
 
     #[test]
