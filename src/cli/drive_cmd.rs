@@ -9,7 +9,7 @@ use drivepref::elicit::EngineConfig;
 use drivepref::input_error::{InputError, ensure_regular_file, read_regular_text};
 use drivepref::reward::Weights;
 use drivepref::world::scenario::NamedScenario;
-use drivepref::world::scenario_file::parse_scenario;
+use drivepref::world::scenario_file::{builtin_scenarios, parse_scenario};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -108,19 +108,15 @@ fn reward(args: &DriveArgs) -> Result<Option<Reward>, CliError> {
     }))
 }
 
-/// The scenarios of `--scenario`: a built-in one by name, else a file; without it, every
-/// built-in one.
-fn scenarios(
-    arg: Option<&str>,
-    model: drivepref::world::WorldModel,
-) -> Result<Vec<NamedScenario>, InputError> {
-    let builtin =
-        drivepref::config::Config::scenarios_of(model, drivepref::session::FORMAT_VERSION);
+/// `--scenario` when it names a file rather than a built-in scenario: the file's scenario, read
+/// and checked (None: no flag, or a built-in name).
+fn scenario_file(arg: Option<&str>) -> Result<Option<NamedScenario>, InputError> {
     let Some(a) = arg else {
-        return Ok(builtin);
+        return Ok(None);
     };
-    if let Some(s) = builtin.iter().find(|s| s.name == a) {
-        return Ok(vec![s.clone()]);
+    let builtin = builtin_scenarios();
+    if builtin.iter().any(|s| s.name == a) {
+        return Ok(None);
     }
     let path = Path::new(a);
     if !path.exists() && !a.contains('/') && !a.ends_with(".toml") {
@@ -134,7 +130,25 @@ fn scenarios(
         ));
     }
     let text = read_regular_text(path)?;
-    Ok(vec![parse_scenario(&path.display().to_string(), &text)?])
+    Ok(Some(parse_scenario(&path.display().to_string(), &text)?))
+}
+
+/// The scenarios to drive: `file`'s, else the built-in ones of world `model` (`arg`'s by name,
+/// or every one).
+fn scenarios(
+    arg: Option<&str>,
+    file: Option<NamedScenario>,
+    model: drivepref::world::WorldModel,
+) -> Vec<NamedScenario> {
+    if let Some(f) = file {
+        return vec![f];
+    }
+    let builtin =
+        drivepref::config::Config::scenarios_of(model, drivepref::session::FORMAT_VERSION);
+    match arg {
+        Some(a) => builtin.into_iter().filter(|s| s.name == a).collect(),
+        None => builtin,
+    }
 }
 
 /// Words joined into lines of at most `width` columns (a longer word has a line of its own).
@@ -206,13 +220,13 @@ fn print_text(args: &DriveArgs, r: &Reward, drives: &[Driven]) -> Result<(), Cli
 
 pub fn run(args: &DriveArgs) -> Result<i32, CliError> {
     // The scenario is checked first: a bad file is reported before a session is sampled.
-    scenarios(args.scenario.as_deref(), drivepref::world::WorldModel::Road)?;
+    let file = scenario_file(args.scenario.as_deref())?;
     let Some(r) = reward(args)? else {
         return Ok(1);
     };
     let cfg = &r.engine;
     // The built-in scenarios of the reward's world (the paper's keeps its day's).
-    let scenarios = scenarios(args.scenario.as_deref(), cfg.world.model)?;
+    let scenarios = scenarios(args.scenario.as_deref(), file, cfg.world.model);
     let drives: Vec<Driven> = scenarios
         .iter()
         .map(|sc| drive(&cfg.world, &cfg.bounds, sc, &r.w, &cfg.synthesis.planner))

@@ -147,7 +147,7 @@ pub fn resume(args: &ResumeArgs) -> Result<i32, CliError> {
     // Without --scenarios, the built-in ones of the journal's own format.
     let scenarios = match from_dir {
         Some(s) => s,
-        None => scenarios(&None, r.config.engine.world.model, r.format)?,
+        None => drivepref::config::Config::scenarios_of(r.config.engine.world.model, r.format),
     };
     let plot = plot_style(&args.plot, r.config.tui.plot)?;
     let total = r.config.tui.queries;
