@@ -142,3 +142,13 @@ fn the_cast_is_listed_and_runs_as_arms() {
         );
     }
 }
+
+/// `--best-reward` searches beside the ceilings it is measured against: alone it is refused,
+/// with the flag it needs named, and nothing is printed to stdout.
+#[test]
+fn the_best_reward_needs_the_ceilings() {
+    let out = run(&["personas", "--best-reward"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--ceiling"), "{}", stderr(&out));
+    assert!(stdout(&out).is_empty(), "{}", stdout(&out));
+}

@@ -145,6 +145,12 @@ pub struct PersonasArgs {
     /// and its mean.
     #[arg(long)]
     ceiling: bool,
+    /// With --ceiling, also each persona's best reward: the weights (of the world's features,
+    /// with the prior's signs) whose drives it rates highest, by a direct search over w (about
+    /// 13 s a persona on 2 cores); its ratings, their mean and the regret no reward of these
+    /// features avoids.
+    #[arg(long, requires = "ceiling")]
+    best_reward: bool,
 }
 
 /// `drivepref personas`: `persona:NAME  RULE`, one line each; with `--ceiling`, a
@@ -184,6 +190,25 @@ fn personas(args: &PersonasArgs) -> Result<i32, CliError> {
             taste.name(),
             found.len()
         )?;
+        if args.best_reward {
+            let settings = drivepref::query::SynthesisConfig::default().planner;
+            let best = drivepref::teacher::best_reward::best_reward(
+                &world, &bounds, &scenarios, &persona, &settings,
+            );
+            let ratings: Vec<String> = best.ratings.iter().map(u8::to_string).collect();
+            let w: Vec<String> = best.w[..world.feature_count()]
+                .iter()
+                .map(|x| format!("{x:.3}"))
+                .collect();
+            out!(
+                "best_reward: persona={} mean_rating={:.2} regret={:.2} ratings={} w={}",
+                taste.name(),
+                best.mean_rating(),
+                best.regret(&found),
+                ratings.join(","),
+                w.join(",")
+            )?;
+        }
     }
     Ok(0)
 }

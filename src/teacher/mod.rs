@@ -9,6 +9,7 @@
 //! assert_eq!(Taste::ALL.len(), 10);
 //! ```
 
+pub mod best_reward;
 pub mod ceiling;
 pub mod exec;
 pub mod persona;
