@@ -7,8 +7,8 @@
 //! w2 drives is printed: how far above its slightest visible nudge the best reward itself is rated.
 //! docs/results.md ("What one linear reward can say") quotes both.
 //!
-//! `cargo run --release --example best_reward_holdout -- [--perturbed-only] [PERSONA ...]`
-//! (default: every persona; about 2 minutes a persona on 2 cores, 18 s with `--perturbed-only`).
+//! `cargo run --release --example best_reward_holdout -- [--perturbed-only] [--longer] [PERSONA ...]`
+//! (default: every persona; about 6 minutes a persona on 2 cores, 50 s with `--perturbed-only`).
 
 use drivepref::likert::{Condition, Visibility, build_items};
 use drivepref::teacher::{Persona, Seen, Taste, best_reward, ceiling, persona::DEFAULT_NOISE};
@@ -35,7 +35,20 @@ fn main() {
     let settings = drivepref::query::SynthesisConfig::default().planner;
     let mut names: Vec<String> = std::env::args().skip(1).collect();
     let perturbed_only = names.iter().any(|n| n == "--perturbed-only");
-    names.retain(|n| n != "--perturbed-only");
+    // `--longer`: twice the default search budget everywhere, to check that the figures are
+    // the search's limit rather than its budget's.
+    let longer = names.iter().any(|n| n == "--longer");
+    names.retain(|n| n != "--perturbed-only" && n != "--longer");
+    let budget = if longer {
+        let d = best_reward::Budget::default();
+        best_reward::Budget {
+            starts: 2 * d.starts,
+            polished: 2 * d.polished,
+            steps: 2 * d.steps,
+        }
+    } else {
+        best_reward::Budget::default()
+    };
     if let Some(unknown) = names.iter().find(|n| Taste::parse(n).is_none()) {
         eprintln!("best_reward_holdout: no persona {unknown:?} (`drivepref personas` lists them)");
         std::process::exit(2);
@@ -49,7 +62,8 @@ fn main() {
             noise: DEFAULT_NOISE,
         };
         let ceilings = ceiling::ceilings(&world, &bounds, &scenarios, &persona);
-        let best = best_reward::best_reward(&world, &bounds, &scenarios, &persona, &settings);
+        let best =
+            best_reward::best_reward_with(&world, &bounds, &scenarios, &persona, &settings, budget);
         // Mean ratings per condition, and w* − w1 over the scenarios where both were shown (as
         // an experiment's summary pairs them).
         let mut sums = [0.0; 3];
@@ -107,7 +121,9 @@ fn main() {
                 .filter(|(i, _)| *i != k)
                 .map(|(_, s)| s.clone())
                 .collect();
-            let fitted = best_reward::best_reward(&world, &bounds, &others, &persona, &settings);
+            let fitted = best_reward::best_reward_with(
+                &world, &bounds, &others, &persona, &settings, budget,
+            );
             let left_out = std::slice::from_ref(&scenarios[k]);
             let judged =
                 best_reward::judge_w(&world, &bounds, left_out, &persona, &settings, fitted.w);

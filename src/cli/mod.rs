@@ -147,7 +147,7 @@ pub struct PersonasArgs {
     ceiling: bool,
     /// With --ceiling, also each persona's best reward: the weights (of the world's features,
     /// with the prior's signs) whose drives it rates highest, by a direct search over w (about
-    /// 13 s a persona on 2 cores); its ratings, their mean and the regret no reward of these
+    /// 35 s a persona on 2 cores); its ratings, their mean and the regret no reward of these
     /// features avoids.
     #[arg(long, requires = "ceiling")]
     best_reward: bool,

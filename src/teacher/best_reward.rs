@@ -25,15 +25,33 @@ use crate::world::{Bounds, World};
 use rayon::prelude::*;
 
 /// Prior directions judged as starts.
-pub const STARTS: usize = 24;
+pub const STARTS: usize = 32;
 /// Starts improved by the evolution strategy.
-pub const POLISHED: usize = 3;
+pub const POLISHED: usize = 4;
 /// Proposals per polished start.
-pub const STEPS: usize = 60;
+pub const STEPS: usize = 120;
 /// The strategy's first step (a length on the unit sphere).
 pub const FIRST_STEP: f64 = 0.3;
 /// The step's growth on a success (and its shrink, GROW^(−1/4), on a failure).
 pub const GROW: f64 = 1.5;
+
+/// How long the search runs: [`STARTS`], [`POLISHED`] and [`STEPS`] by default.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    pub starts: usize,
+    pub polished: usize,
+    pub steps: usize,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Budget {
+            starts: STARTS,
+            polished: POLISHED,
+            steps: STEPS,
+        }
+    }
+}
 
 /// The best reward found for one persona.
 #[derive(Clone, Debug, PartialEq)]
@@ -127,7 +145,8 @@ fn unit(w: &Weights) -> Option<Weights> {
     (n > 0.0 && n.is_finite()).then(|| std::array::from_fn(|i| w[i] / n))
 }
 
-/// The persona's best reward over `scenarios` (deterministic: fixed seeds).
+/// The persona's best reward over `scenarios` (deterministic: fixed seeds), with the default
+/// [`Budget`].
 pub fn best_reward(
     world: &World,
     bounds: &Bounds,
@@ -135,10 +154,30 @@ pub fn best_reward(
     persona: &Persona,
     settings: &optim::Settings,
 ) -> BestReward {
+    best_reward_with(
+        world,
+        bounds,
+        scenarios,
+        persona,
+        settings,
+        Budget::default(),
+    )
+}
+
+/// [`best_reward`] with another budget (a longer search checks that the default one has found
+/// what there is to find).
+pub fn best_reward_with(
+    world: &World,
+    bounds: &Bounds,
+    scenarios: &[NamedScenario],
+    persona: &Persona,
+    settings: &optim::Settings,
+    budget: Budget,
+) -> BestReward {
     let signs = world.model.weight_signs();
     let dim = world.feature_count();
     let mut rng = Stream::new(0, Purpose::Planner, 3);
-    let mut starts: Vec<Weights> = (0..STARTS)
+    let mut starts: Vec<Weights> = (0..budget.starts)
         .map(|_| undisputed_direction_of(world, &mut rng))
         .collect();
     if let Some(w) = unit(&crate::world::settings::default_w_true(world.model)) {
@@ -150,11 +189,11 @@ pub fn best_reward(
         .collect();
     ranked.sort_by(|a, b| b.value.total_cmp(&a.value));
     let mut best = ranked[0].clone();
-    for (k, start) in ranked.into_iter().take(POLISHED).enumerate() {
+    for (k, start) in ranked.into_iter().take(budget.polished).enumerate() {
         let mut rng = Stream::new(0, Purpose::Planner, 4 + k as u64);
         let mut here = start;
         let mut step = FIRST_STEP;
-        for _ in 0..STEPS {
+        for _ in 0..budget.steps {
             let moved: Weights = std::array::from_fn(|i| {
                 if i < dim.min(W_DIM) {
                     here.w[i] + step * rng.normal()
@@ -199,7 +238,13 @@ mod tests {
             taste: Taste::RightLane,
             noise: DEFAULT_NOISE,
         };
-        let best = best_reward(&world, &bounds, &scenarios, &persona, &settings);
+        // A short search: the test checks what any budget guarantees, and the right lane.
+        let budget = Budget {
+            starts: 8,
+            polished: 2,
+            steps: 30,
+        };
+        let best = best_reward_with(&world, &bounds, &scenarios, &persona, &settings, budget);
         assert!((norm(&best.w) - 1.0).abs() < 1e-9);
         assert!(crate::reward::allowed_by(
             &world.model.weight_signs(),
