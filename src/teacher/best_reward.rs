@@ -177,7 +177,8 @@ pub fn best_reward_with(
     let signs = world.model.weight_signs();
     let dim = world.feature_count();
     let mut rng = Stream::new(0, Purpose::Planner, 3);
-    let mut starts: Vec<Weights> = (0..budget.starts)
+    // At least one start, so that there is always a best.
+    let mut starts: Vec<Weights> = (0..budget.starts.max(1))
         .map(|_| undisputed_direction_of(world, &mut rng))
         .collect();
     if let Some(w) = unit(&crate::world::settings::default_w_true(world.model)) {
