@@ -20,11 +20,7 @@ fn rating(
     item: &drivepref::likert::LikertItem,
 ) -> f64 {
     let seen = Seen::watch(&world.road, &item.human.states, &item.other.states);
-    if persona.broken(&seen).is_empty() {
-        (1.0 + 6.0 * persona.score(&seen)).round().clamp(1.0, 7.0)
-    } else {
-        1.0
-    }
+    persona.noiseless_rating(&seen).round().clamp(1.0, 7.0)
 }
 
 fn main() {

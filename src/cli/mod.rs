@@ -167,6 +167,7 @@ fn personas(args: &PersonasArgs) -> Result<i32, CliError> {
     let bounds = world.bounds();
     let scenarios =
         drivepref::config::Config::scenarios_of(world.model, drivepref::session::FORMAT_VERSION);
+    let settings = drivepref::query::SynthesisConfig::default().planner;
     for taste in Taste::ALL {
         let persona = Persona {
             taste,
@@ -191,7 +192,6 @@ fn personas(args: &PersonasArgs) -> Result<i32, CliError> {
             found.len()
         )?;
         if args.best_reward {
-            let settings = drivepref::query::SynthesisConfig::default().planner;
             let best = drivepref::teacher::best_reward::best_reward(
                 &world, &bounds, &scenarios, &persona, &settings,
             );

@@ -98,18 +98,15 @@ fn judge(
             let (_, human) = crate::likert::optimal_trajectory(world, bounds, s, w, settings);
             let other = s.scenario.other_trajectory(world);
             let seen = Seen::watch(&world.road, &human.states, &other.states);
-            if persona.broken(&seen).is_empty() {
-                let raw = 1.0 + 6.0 * persona.score(&seen);
-                (raw, raw.round().clamp(1.0, 7.0) as u8)
-            } else {
-                (1.0, 1)
-            }
+            let raw = persona.noiseless_rating(&seen);
+            (raw, raw.round().clamp(1.0, 7.0) as u8)
         })
         .collect()
 }
 
-/// A judged reward.
-fn judged(
+/// The persona's noiseless judgement of `w`'s drives in `scenarios` (a [`BestReward`] of `w`,
+/// not searched).
+pub fn judge_w(
     world: &World,
     bounds: &Bounds,
     scenarios: &[NamedScenario],
@@ -124,19 +121,6 @@ fn judged(
         ratings: found.into_iter().map(|j| j.1).collect(),
         value,
     }
-}
-
-/// The persona's noiseless judgement of `w`'s drives in `scenarios` (a [`BestReward`] of `w`,
-/// not searched).
-pub fn judge_w(
-    world: &World,
-    bounds: &Bounds,
-    scenarios: &[NamedScenario],
-    persona: &Persona,
-    settings: &optim::Settings,
-    w: Weights,
-) -> BestReward {
-    judged(world, bounds, scenarios, persona, settings, w)
 }
 
 /// `w` scaled to unit length (None if it is zero).
@@ -186,7 +170,7 @@ pub fn best_reward_with(
     }
     let mut ranked: Vec<BestReward> = starts
         .into_iter()
-        .map(|w| judged(world, bounds, scenarios, persona, settings, w))
+        .map(|w| judge_w(world, bounds, scenarios, persona, settings, w))
         .collect();
     ranked.sort_by(|a, b| b.value.total_cmp(&a.value));
     let mut best = ranked[0].clone();
@@ -205,7 +189,7 @@ pub fn best_reward_with(
             let Some(w) = unit(&fold_signs(&moved, &signs)) else {
                 continue;
             };
-            let proposal = judged(world, bounds, scenarios, persona, settings, w);
+            let proposal = judge_w(world, bounds, scenarios, persona, settings, w);
             if proposal.value > here.value {
                 here = proposal;
                 step *= GROW;
@@ -252,9 +236,9 @@ mod tests {
             &best.w
         ));
         let default = unit(&crate::world::settings::default_w_true(world.model)).expect("unit");
-        let baseline = judged(&world, &bounds, &scenarios, &persona, &settings, default);
+        let baseline = judge_w(&world, &bounds, &scenarios, &persona, &settings, default);
         assert!(best.value >= baseline.value, "{best:?} below {baseline:?}");
-        let again = judged(&world, &bounds, &scenarios, &persona, &settings, best.w);
+        let again = judge_w(&world, &bounds, &scenarios, &persona, &settings, best.w);
         assert_eq!(again, best);
         // The right-hand lane is this persona's first wish: the best reward wants it more than
         // the left.

@@ -293,6 +293,16 @@ impl Persona {
         if d >= 0.0 { Answer::A } else { Answer::B }
     }
 
+    /// The rating without noise and unrounded: 1 if a hard rule is broken, else 1 + 6·score
+    /// (what [`Persona::rate`] gives at noise 0, before rounding).
+    pub fn noiseless_rating(&self, seen: &Seen) -> f64 {
+        if self.broken(seen).is_empty() {
+            1.0 + 6.0 * self.score(seen)
+        } else {
+            1.0
+        }
+    }
+
     /// A rating 1 … 7 of one trajectory.
     pub fn rate(&self, seen: &Seen, rng: &mut Stream) -> u8 {
         let n = rng.normal();
