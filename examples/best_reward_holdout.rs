@@ -7,8 +7,11 @@
 //! w2 drives is printed: how far above its slightest visible nudge the best reward itself is rated.
 //! docs/results.md ("What one linear reward can say") quotes both.
 //!
-//! `cargo run --release --example best_reward_holdout -- [--perturbed-only] [--longer] [PERSONA ...]`
-//! (default: every persona; about 6 minutes a persona on 2 cores, 50 s with `--perturbed-only`).
+//! `cargo run --release --example best_reward_holdout -- [--perturbed-only | --held-out-only]
+//! [--longer] [--held-out SCENARIO] [--with-random N] [PERSONA ...]` (default: every persona, every scenario held out in turn;
+//! about 6 minutes a persona on 2 cores, 50 s with `--perturbed-only`, 40 s a fold with
+//! `--held-out`). Each `held_out:` line names the reward fitted without the scenario (`w=`), so
+//! `drivepref drive --weights W --scenario SCENARIO` shows what it drives there.
 
 use drivepref::likert::{Condition, Visibility, build_items};
 use drivepref::teacher::{Persona, Seen, Taste, best_reward, ceiling, persona::DEFAULT_NOISE};
@@ -23,6 +26,103 @@ fn rating(
     persona.noiseless_rating(&seen).round().clamp(1.0, 7.0)
 }
 
+/// The best reward over all the scenarios, put through the Likert phase's perturbations (seeds
+/// 1–10): the `perturbed:` line.
+fn perturbed(
+    world: &drivepref::world::World,
+    bounds: &drivepref::world::Bounds,
+    scenarios: &[drivepref::world::scenario::NamedScenario],
+    persona: &Persona,
+    settings: &drivepref::optim::Settings,
+    budget: best_reward::Budget,
+    ceilings: &[ceiling::Ceiling],
+) {
+    let best = best_reward::best_reward_with(world, bounds, scenarios, persona, settings, budget);
+    let best_possible =
+        ceilings.iter().map(ceiling_unrounded).sum::<f64>() / ceilings.len().max(1) as f64;
+    println!(
+        "in_sample: persona={} regret={:.2} unrounded={:.2}",
+        persona.taste.name(),
+        best.regret(ceilings),
+        best_possible - best.value
+    );
+    // Mean ratings per condition, and w* − w1 over the scenarios where both were shown (as
+    // an experiment's summary pairs them).
+    let mut sums = [0.0; 3];
+    let mut counts = [0usize; 3];
+    let (mut paired, mut pairs) = (0.0, 0usize);
+    for seed in 1..=10 {
+        let plan = build_items(
+            world,
+            bounds,
+            scenarios,
+            &best.w,
+            seed,
+            settings,
+            Visibility::default(),
+        );
+        for item in &plan.items {
+            let k = Condition::ALL
+                .iter()
+                .position(|&c| c == item.condition)
+                .unwrap_or(0);
+            sums[k] += rating(world, persona, item);
+            counts[k] += 1;
+        }
+        for item in plan
+            .items
+            .iter()
+            .filter(|i| i.condition == Condition::Slight)
+        {
+            let learned = plan.items.iter().find(|i| {
+                i.condition == Condition::Learned && i.scenario.name == item.scenario.name
+            });
+            if let Some(learned) = learned {
+                paired += rating(world, persona, learned) - rating(world, persona, item);
+                pairs += 1;
+            }
+        }
+    }
+    let mean = |k: usize| sums[k] / counts[k].max(1) as f64;
+    println!(
+        "perturbed: persona={} best={:.2} w1={:.2} w2={:.2} best-w1={:.2} (over {pairs} pairs)",
+        persona.taste.name(),
+        mean(0),
+        mean(1),
+        mean(2),
+        paired / pairs.max(1) as f64
+    );
+}
+
+/// The ceiling's rating before rounding (1 when no drive keeps the persona's rules).
+fn ceiling_unrounded(c: &ceiling::Ceiling) -> f64 {
+    if c.legal { 1.0 + 6.0 * c.score } else { 1.0 }
+}
+
+/// `n` random scenario starts, drawn as the plausible library draws its own (seeded apart from
+/// any run's).
+fn random_scenarios(
+    world: &drivepref::world::World,
+    bounds: &drivepref::world::Bounds,
+    n: usize,
+) -> Vec<drivepref::world::scenario::NamedScenario> {
+    let mut rng = drivepref::rng::Stream::new(0, drivepref::rng::Purpose::Run, 7);
+    (0..n)
+        .map(|i| {
+            let v = drivepref::query::random_query(world, bounds, &mut rng, false);
+            drivepref::world::scenario::NamedScenario {
+                name: format!("random-{i}"),
+                description: String::new(),
+                scenario: drivepref::world::Scenario {
+                    human_start: v.human_start(),
+                    other_start: v.other_start(),
+                    other_controls: v.other_controls(),
+                },
+            }
+        })
+        .collect()
+}
+
 fn main() {
     let world = drivepref::elicit::EngineConfig::default().world;
     let bounds = world.bounds();
@@ -34,7 +134,38 @@ fn main() {
     // `--longer`: twice the default search budget everywhere, to check that the figures are
     // the search's limit rather than its budget's.
     let longer = names.iter().any(|n| n == "--longer");
-    names.retain(|n| n != "--perturbed-only" && n != "--longer");
+    // `--held-out SCENARIO`: that fold alone (the perturbations are skipped).
+    let only_fold = names
+        .iter()
+        .position(|n| n == "--held-out")
+        .map(|i| names.get(i + 1).cloned().unwrap_or_default());
+    if let Some(fold) = &only_fold {
+        if !scenarios.iter().any(|s| &s.name == fold) {
+            eprintln!("best_reward_holdout: no built-in scenario {fold:?}");
+            std::process::exit(2);
+        }
+        names.retain(|n| n != "--held-out" && n != fold);
+    }
+    // `--with-random N`: each fold is fitted over N random scenario starts too (drawn as the
+    // plausible library draws its starts), so that a term the other nine scenarios never call
+    // on is still seen: what a richer training set carries to the held-out scenario.
+    let with_random = names
+        .iter()
+        .position(|n| n == "--with-random")
+        .map(|i| names.get(i + 1).and_then(|n| n.parse::<usize>().ok()));
+    let random_starts = match with_random {
+        Some(Some(n)) => {
+            names.retain(|m| m != "--with-random" && m != &n.to_string());
+            random_scenarios(&world, &bounds, n)
+        }
+        Some(None) => {
+            eprintln!("best_reward_holdout: --with-random takes a number of scenarios");
+            std::process::exit(2);
+        }
+        None => Vec::new(),
+    };
+    let held_out_only = names.iter().any(|n| n == "--held-out-only");
+    names.retain(|n| n != "--perturbed-only" && n != "--longer" && n != "--held-out-only");
     let budget = if longer {
         let d = best_reward::Budget::default();
         best_reward::Budget {
@@ -58,64 +189,25 @@ fn main() {
             noise: DEFAULT_NOISE,
         };
         let ceilings = ceiling::ceilings(&world, &bounds, &scenarios, &persona);
-        let best =
-            best_reward::best_reward_with(&world, &bounds, &scenarios, &persona, &settings, budget);
-        // Mean ratings per condition, and w* − w1 over the scenarios where both were shown (as
-        // an experiment's summary pairs them).
-        let mut sums = [0.0; 3];
-        let mut counts = [0usize; 3];
-        let (mut paired, mut pairs) = (0.0, 0usize);
-        for seed in 1..=10 {
-            let plan = build_items(
-                &world,
-                &bounds,
-                &scenarios,
-                &best.w,
-                seed,
-                &settings,
-                Visibility::default(),
+        if only_fold.is_none() && !held_out_only {
+            perturbed(
+                &world, &bounds, &scenarios, &persona, &settings, budget, &ceilings,
             );
-            for item in &plan.items {
-                let k = Condition::ALL
-                    .iter()
-                    .position(|&c| c == item.condition)
-                    .unwrap_or(0);
-                sums[k] += rating(&world, &persona, item);
-                counts[k] += 1;
-            }
-            for item in plan
-                .items
-                .iter()
-                .filter(|i| i.condition == Condition::Slight)
-            {
-                let learned = plan.items.iter().find(|i| {
-                    i.condition == Condition::Learned && i.scenario.name == item.scenario.name
-                });
-                if let Some(learned) = learned {
-                    paired += rating(&world, &persona, learned) - rating(&world, &persona, item);
-                    pairs += 1;
-                }
-            }
         }
-        let mean = |k: usize| sums[k] / counts[k].max(1) as f64;
-        println!(
-            "perturbed: persona={} best={:.2} w1={:.2} w2={:.2} best-w1={:.2} (over {pairs} pairs)",
-            taste.name(),
-            mean(0),
-            mean(1),
-            mean(2),
-            paired / pairs.max(1) as f64
-        );
         if perturbed_only {
             continue;
         }
         let mut held_out = Vec::new();
         for k in 0..scenarios.len() {
+            if only_fold.as_ref().is_some_and(|f| f != &scenarios[k].name) {
+                continue;
+            }
             let others: Vec<_> = scenarios
                 .iter()
                 .enumerate()
                 .filter(|(i, _)| *i != k)
                 .map(|(_, s)| s.clone())
+                .chain(random_starts.iter().cloned())
                 .collect();
             let fitted = best_reward::best_reward_with(
                 &world, &bounds, &others, &persona, &settings, budget,
@@ -124,14 +216,23 @@ fn main() {
             let judged =
                 best_reward::judge_w(&world, &bounds, left_out, &persona, &settings, fitted.w);
             let regret = judged.regret(&ceilings[k..=k]);
+            // The same without rounding either rating: a rounded regret of 1 may be 0.1.
+            let unrounded = ceiling_unrounded(&ceilings[k]) - judged.value;
+            let w: Vec<String> = fitted.w.iter().map(|x| format!("{x:.3}")).collect();
             println!(
-                "held_out: persona={} scenario={} regret={regret:.0}",
+                "held_out: persona={} scenario={} regret={regret:.0} unrounded={unrounded:.2} w={}",
                 taste.name(),
-                scenarios[k].name
+                scenarios[k].name,
+                w.join(",")
             );
-            held_out.push(regret);
+            held_out.push((regret, unrounded));
         }
-        let mean = held_out.iter().sum::<f64>() / held_out.len() as f64;
-        println!("held_out: persona={} mean_regret={mean:.2}", taste.name());
+        let n = held_out.len().max(1) as f64;
+        let mean = held_out.iter().map(|h| h.0).sum::<f64>() / n;
+        let mean_unrounded = held_out.iter().map(|h| h.1).sum::<f64>() / n;
+        println!(
+            "held_out: persona={} mean_regret={mean:.2} unrounded={mean_unrounded:.2}",
+            taste.name()
+        );
     }
 }
