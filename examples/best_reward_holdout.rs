@@ -8,9 +8,9 @@
 //! docs/results.md ("What one linear reward can say") quotes both.
 //!
 //! `cargo run --release --example best_reward_holdout -- [--perturbed-only | --held-out-only]
-//! [--longer] [--held-out SCENARIO] [--with-random N] [PERSONA ...]` (default: every persona, every scenario held out in turn;
-//! about 6 minutes a persona on 2 cores, 50 s with `--perturbed-only`, 40 s a fold with
-//! `--held-out`). Each `held_out:` line names the reward fitted without the scenario (`w=`), so
+//! [--longer] [--held-out SCENARIO] [--with-random N] [PERSONA ...]` (default: every persona,
+//! every scenario held out in turn; 6–10 minutes a persona on 2 cores, 50 s with
+//! `--perturbed-only`, 30 s a fold with `--held-out`, about 100 s with `--with-random 16`). Each `held_out:` line names the reward fitted without the scenario (`w=`), so
 //! `drivepref drive --weights W --scenario SCENARIO` shows what it drives there.
 
 use drivepref::likert::{Condition, Visibility, build_items};
@@ -38,8 +38,11 @@ fn perturbed(
     ceilings: &[ceiling::Ceiling],
 ) {
     let best = best_reward::best_reward_with(world, bounds, scenarios, persona, settings, budget);
-    let best_possible =
-        ceilings.iter().map(ceiling_unrounded).sum::<f64>() / ceilings.len().max(1) as f64;
+    let best_possible = ceilings
+        .iter()
+        .map(ceiling::Ceiling::unrounded_rating)
+        .sum::<f64>()
+        / ceilings.len().max(1) as f64;
     println!(
         "in_sample: persona={} regret={:.2} unrounded={:.2}",
         persona.taste.name(),
@@ -94,9 +97,15 @@ fn perturbed(
     );
 }
 
-/// The ceiling's rating before rounding (1 when no drive keeps the persona's rules).
-fn ceiling_unrounded(c: &ceiling::Ceiling) -> f64 {
-    if c.legal { 1.0 + 6.0 * c.score } else { 1.0 }
+/// Take `flag` and the argument after it out of `args`: that argument (empty if it is missing).
+fn take_value(args: &mut Vec<String>, flag: &str) -> Option<String> {
+    let i = args.iter().position(|a| a == flag)?;
+    args.remove(i);
+    Some(if i < args.len() {
+        args.remove(i)
+    } else {
+        String::new()
+    })
 }
 
 /// `n` random scenario starts, drawn as the plausible library draws its own (seeded apart from
@@ -108,17 +117,10 @@ fn random_scenarios(
 ) -> Vec<drivepref::world::scenario::NamedScenario> {
     let mut rng = drivepref::rng::Stream::new(0, drivepref::rng::Purpose::Run, 7);
     (0..n)
-        .map(|i| {
-            let v = drivepref::query::random_query(world, bounds, &mut rng, false);
-            drivepref::world::scenario::NamedScenario {
-                name: format!("random-{i}"),
-                description: String::new(),
-                scenario: drivepref::world::Scenario {
-                    human_start: v.human_start(),
-                    other_start: v.other_start(),
-                    other_controls: v.other_controls(),
-                },
-            }
+        .map(|i| drivepref::world::scenario::NamedScenario {
+            name: format!("random-{i}"),
+            description: String::new(),
+            scenario: drivepref::query::random_query(world, bounds, &mut rng, false).scenario(),
         })
         .collect()
 }
@@ -135,30 +137,19 @@ fn main() {
     // the search's limit rather than its budget's.
     let longer = names.iter().any(|n| n == "--longer");
     // `--held-out SCENARIO`: that fold alone (the perturbations are skipped).
-    let only_fold = names
-        .iter()
-        .position(|n| n == "--held-out")
-        .map(|i| names.get(i + 1).cloned().unwrap_or_default());
-    if let Some(fold) = &only_fold {
-        if !scenarios.iter().any(|s| &s.name == fold) {
-            eprintln!("best_reward_holdout: no built-in scenario {fold:?}");
-            std::process::exit(2);
-        }
-        names.retain(|n| n != "--held-out" && n != fold);
+    let only_fold = take_value(&mut names, "--held-out");
+    if let Some(fold) = &only_fold
+        && !scenarios.iter().any(|s| &s.name == fold)
+    {
+        eprintln!("best_reward_holdout: no built-in scenario {fold:?}");
+        std::process::exit(2);
     }
     // `--with-random N`: each fold is fitted over N random scenario starts too (drawn as the
     // plausible library draws its starts), so that a term the other nine scenarios never call
     // on is still seen: what a richer training set carries to the held-out scenario.
-    let with_random = names
-        .iter()
-        .position(|n| n == "--with-random")
-        .map(|i| names.get(i + 1).and_then(|n| n.parse::<usize>().ok()));
-    let random_starts = match with_random {
-        Some(Some(n)) => {
-            names.retain(|m| m != "--with-random" && m != &n.to_string());
-            random_scenarios(&world, &bounds, n)
-        }
-        Some(None) => {
+    let random_starts = match take_value(&mut names, "--with-random").map(|n| n.parse::<usize>()) {
+        Some(Ok(n)) => random_scenarios(&world, &bounds, n),
+        Some(Err(_)) => {
             eprintln!("best_reward_holdout: --with-random takes a number of scenarios");
             std::process::exit(2);
         }
@@ -217,7 +208,7 @@ fn main() {
                 best_reward::judge_w(&world, &bounds, left_out, &persona, &settings, fitted.w);
             let regret = judged.regret(&ceilings[k..=k]);
             // The same without rounding either rating: a rounded regret of 1 may be 0.1.
-            let unrounded = ceiling_unrounded(&ceilings[k]) - judged.value;
+            let unrounded = ceilings[k].unrounded_rating() - judged.value;
             let w: Vec<String> = fitted.w.iter().map(|x| format!("{x:.3}")).collect();
             println!(
                 "held_out: persona={} scenario={} regret={regret:.0} unrounded={unrounded:.2} w={}",

@@ -68,12 +68,7 @@ impl Query {
 
     /// The shared scenario τ.
     pub fn scenario(&self) -> Scenario {
-        let v = self.parts();
-        Scenario {
-            human_start: v.human_start(),
-            other_start: v.other_start(),
-            other_controls: v.other_controls(),
-        }
+        self.parts().scenario()
     }
 
     /// The human controls of A.

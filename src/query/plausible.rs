@@ -166,12 +166,7 @@ fn build_library(ctx: &Context<'_>, cfg: &SynthesisConfig, seed: u64) -> Vec<Ent
     let mut rng = Stream::new(seed, Purpose::Run, 1);
     let jobs: Vec<(Scenario, Vec<Weights>)> = (0..SCENARIOS)
         .map(|_| {
-            let v = super::random_query(ctx.world, ctx.bounds, &mut rng, false);
-            let scenario = Scenario {
-                human_start: v.human_start(),
-                other_start: v.other_start(),
-                other_controls: v.other_controls(),
-            };
+            let scenario = super::random_query(ctx.world, ctx.bounds, &mut rng, false).scenario();
             let rewards = (0..PRIOR_REWARDS)
                 .map(|_| crate::reward::prior_direction_of(ctx.world, &mut rng))
                 .collect();

@@ -43,10 +43,16 @@ impl Ceiling {
     /// The rating the persona gives the best drive without noise: 1 when it breaks a hard rule,
     /// else 1 + 6·score rounded into 1 … 7 (the persona's rating rule with noise 0).
     pub fn rating(&self) -> u8 {
-        if !self.legal {
-            return 1;
+        self.unrounded_rating().round().clamp(1.0, 7.0) as u8
+    }
+
+    /// [`Ceiling::rating`] before rounding: 1 when it breaks a hard rule, else 1 + 6·score.
+    pub fn unrounded_rating(&self) -> f64 {
+        if self.legal {
+            1.0 + 6.0 * self.score
+        } else {
+            1.0
         }
-        (1.0 + 6.0 * self.score).round().clamp(1.0, 7.0) as u8
     }
 }
 

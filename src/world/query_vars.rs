@@ -110,6 +110,15 @@ pub fn clip_to_unit_ball<T: Scalar>(psi: Features<T>) -> Features<T> {
 }
 
 impl QueryVars<f64> {
+    /// The shared scenario τ these variables hold: both starts and the other car's controls.
+    pub fn scenario(&self) -> super::Scenario {
+        super::Scenario {
+            human_start: self.human_start(),
+            other_start: self.other_start(),
+            other_controls: self.other_controls(),
+        }
+    }
+
     /// Assemble from parts.
     pub fn from_parts(
         human_start: &State<f64>,
