@@ -166,7 +166,8 @@ impl Config {
     /// β = 30 and a 10 % lapse. Formats 2–4: the road-6 w_true; formats ≤ 4: one chain; formats
     /// ≤ 5: the squared roughness, and planned drives kept off the other car only; formats ≤ 6: a
     /// prior of five signs, and the drive kept on the road by its centre; formats ≤ 7: the drive
-    /// kept clear for its own second only.
+    /// kept clear for its own second only; formats ≤ 9: a plausible library whose bad drives
+    /// are those that touch or leave the road only.
     pub fn defaults_of_format(format: u32) -> Config {
         let mut cfg = Config::default();
         if format < 2 {
@@ -197,6 +198,11 @@ impl Config {
         if format < 8 {
             // Clear for the drive's own second until format 8 (no `clear_ahead` key).
             cfg.world.clear_ahead = 0.0;
+        }
+        if format < 10 {
+            // Bad drives of the plausible library touch or leave the road until format 10 (no
+            // `plausible_warned_bad` key).
+            cfg.synthesis.plausible_warned_bad = false;
         }
         cfg
     }

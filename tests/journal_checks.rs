@@ -574,10 +574,10 @@ fn an_older_description_of_a_built_in_scenario_still_verifies() {
     assert_eq!((verify, export), (Some(0), Some(0)), "{first}");
 }
 
-/// The docs journal `docs/examples/s-format{old}.jsonl`, whose header has no `world.{key}`,
+/// The docs journal `docs/examples/s-format{old}.jsonl`, whose header has no `{section}.{key}`,
 /// verifies as it was written; labelled format `old + 1` (whose default of `key` differs) it does
 /// not, so the format decides; and naming the old `value` in that header verifies it again.
-fn the_format_decides(old: u32, key: &str, value: serde_json::Value) {
+fn the_format_decides(old: u32, section: &str, key: &str, value: serde_json::Value) {
     let new = old + 1;
     let dir = temp_dir(&format!("journal-format{old}-{key}"));
     let text: Vec<String> = std::fs::read_to_string(format!("docs/examples/s-format{old}.jsonl"))
@@ -601,7 +601,7 @@ fn the_format_decides(old: u32, key: &str, value: serde_json::Value) {
     assert!(!bad.status.success(), "{}", stdout(&bad));
     relabelled[0] = edit(&text[0], |v| {
         v["format"] = new.into();
-        v["config"]["world"][key] = value.clone();
+        v["config"][section][key] = value.clone();
     });
     let path = write(&dir, &format!("f{new}-old-{key}.jsonl"), &relabelled);
     let ok = run(&["replay", "--verify", &path]);
@@ -615,7 +615,17 @@ fn the_format_decides(old: u32, key: &str, value: serde_json::Value) {
 /// clearance keys that binary had added (as format 7 wrote it before them).
 #[test]
 fn a_format_7_journal_verifies_with_the_clearance_of_its_day() {
-    the_format_decides(7, "clear_ahead", 0.0.into());
+    the_format_decides(7, "world", "clear_ahead", 0.0.into());
+}
+
+/// A format 9 journal's plausible library set drives the picture warns about against each other:
+/// it verifies as it was written, and the same lines labelled format 10 (whose library counts
+/// them bad) do not, until the header names `plausible_warned_bad = false`. The journal is
+/// `oracle --seed 4 --queries 10 --likert` of format 9's last binary (8aa1eb4), whose ninth
+/// question the format 10 library asks differently.
+#[test]
+fn a_format_9_journal_verifies_with_the_library_of_its_day() {
+    the_format_decides(9, "synthesis", "plausible_warned_bad", false.into());
 }
 
 /// A format 8 oracle journal rated in the built-in scenarios of its day, where
@@ -704,7 +714,7 @@ fn a_session_that_looks_ahead_verifies_as_it_asked() {
 /// the header names `shape_signs = false`.
 #[test]
 fn a_format_6_journal_verifies_with_the_prior_of_its_day() {
-    the_format_decides(6, "shape_signs", false.into());
+    the_format_decides(6, "world", "shape_signs", false.into());
 }
 
 /// A format 5 journal drove the squared roughness: it verifies as it was written, and the same
@@ -712,5 +722,5 @@ fn a_format_6_journal_verifies_with_the_prior_of_its_day() {
 /// `roughness = "squared"`.
 #[test]
 fn a_format_5_journal_verifies_with_the_roughness_of_its_day() {
-    the_format_decides(5, "roughness", "squared".into());
+    the_format_decides(5, "world", "roughness", "squared".into());
 }

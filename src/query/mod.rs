@@ -219,6 +219,12 @@ pub struct SynthesisConfig {
     pub robust_starts: bool,
     /// Size of the non-synthesis baseline's fixed candidate set.
     pub candidates: usize,
+    /// The plausible library also counts as bad a drive the picture warns about: your car's
+    /// body beyond a painted edge (`() over edge`) or the drive ending on course to touch the
+    /// other car within a second (`! touch +…s`, `world::geometry::warned`), so no question
+    /// sets two such drives against each other (`synthesis.plausible_warned_bad`, journal
+    /// format 10 on); false: contact and the centre off the road only.
+    pub plausible_warned_bad: bool,
 }
 
 impl Default for SynthesisConfig {
@@ -239,6 +245,8 @@ impl Default for SynthesisConfig {
             },
             candidates: 50,
             robust_starts: false,
+            // The plausible method's (the paper's methods never read it).
+            plausible_warned_bad: true,
         }
     }
 }

@@ -9,8 +9,10 @@
 //! apart), and in each the drive `plan::plan_quick` gives for each of [`PRIOR_REWARDS`] rewards
 //! drawn from the prior; a drive within
 //! `limits::SAME_DRIVE` of one kept is not kept. Two drives that both touch the other car or
-//! leave the road (as a person sees it: footprints over the continuous motion) are never set
-//! against each other: one option of every question is a drive a person could accept. For each query, every posterior sample votes for its best
+//! leave the road (as a person sees it: footprints over the continuous motion), or that the
+//! picture warns about (the body over a painted edge, on course to touch within a second:
+//! `synthesis.plausible_warned_bad`, journal format 10 on), are never set against each other:
+//! one option of every question is a drive a person could accept. For each query, every posterior sample votes for its best
 //! drive in every scenario; the [`SHORTLIST`] most voted of a scenario, and in the
 //! [`REFINED_SCENARIOS`] where the votes split most the drives of [`REFINED_PER_SCENARIO`]
 //! posterior samples (planned from the drive each voted for), are the candidates, and the best
@@ -22,10 +24,10 @@ use super::{Context, Query, QueryGenerator, SynthesisConfig};
 use crate::plan::plan_quick;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
-use crate::world::geometry::touches_or_leaves;
+use crate::world::geometry::{touches_or_leaves, warned};
 use crate::world::limits::{SAME_DRIVE, answerable_states, human_states_plausible};
 use crate::world::query_vars::clip_to_unit_ball;
-use crate::world::{Control, HORIZON, QueryVars, Scenario, Trajectory, World};
+use crate::world::{Control, HORIZON, QueryVars, Scenario, State, Trajectory, World};
 use rayon::prelude::*;
 
 /// Scenario starts in the library.
@@ -85,7 +87,7 @@ fn refine(
         &cfg.planner,
     );
     let other = scenario.other_trajectory(ctx.world);
-    Drive::of(ctx.world, scenario, &other, controls)
+    Drive::of(ctx.world, cfg, scenario, &other, controls)
 }
 
 /// One drive of the library.
@@ -95,7 +97,8 @@ struct Drive {
     human: Trajectory,
     /// Φ of the drive (unclipped).
     phi: Weights,
-    /// It touches the other car or leaves the road: never set against another such drive.
+    /// It touches the other car or leaves the road, or the picture warns about it ([`is_bad`]):
+    /// never set against another such drive.
     bad: bool,
 }
 
@@ -140,26 +143,39 @@ fn drive_for(
     w: &Weights,
 ) -> Option<Drive> {
     let controls = plan_quick(ctx.world, ctx.bounds, scenario, w, &cfg.planner);
-    Drive::of(ctx.world, scenario, other, controls)
+    Drive::of(ctx.world, cfg, scenario, other, controls)
 }
 
 impl Drive {
     /// The drive of `controls`, if it meets the world's limits (your car in the drawn pane,
-    /// `limits::HUMAN_LIMIT`; moving forward).
+    /// `limits::HUMAN_LIMIT`; moving forward); bad as `cfg` counts it ([`is_bad`]).
     fn of(
         world: &World,
+        cfg: &SynthesisConfig,
         scenario: &Scenario,
         other: &Trajectory,
         controls: [Control<f64>; HORIZON],
     ) -> Option<Self> {
         let human = scenario.human_trajectory(world, &controls);
         human_states_plausible(world, &human.states).then(|| Drive {
-            bad: touches_or_leaves(&world.road, &human.states, &other.states),
+            bad: is_bad(world, cfg, &human.states, &other.states),
             phi: world.features(&human.states, &other.states),
             controls,
             human,
         })
     }
+}
+
+/// Whether the library counts a drive bad: it touches the other car or leaves the road, or (with
+/// `synthesis.plausible_warned_bad`) the picture warns about it (`world::geometry::warned`).
+fn is_bad(
+    world: &World,
+    cfg: &SynthesisConfig,
+    human: &[State<f64>],
+    other: &[State<f64>],
+) -> bool {
+    touches_or_leaves(&world.road, human, other)
+        || (cfg.plausible_warned_bad && warned(&world.road, human, other))
 }
 
 fn build_library(ctx: &Context<'_>, cfg: &SynthesisConfig, seed: u64) -> Vec<Entry> {
@@ -348,39 +364,63 @@ impl QueryGenerator for PlausibleDrives {
 #[cfg(test)]
 mod tests {
     use crate::elicit::{Elicitation, EngineConfig};
-    use crate::query::Method;
+    use crate::query::{Method, Query};
     use crate::reward::Answer;
-    use crate::world::geometry::touches_or_leaves;
+    use crate::world::geometry::{touches_or_leaves, warned};
 
-    /// Ten questions of the default method: never two bad drives against each other, A and B
-    /// always apart, and the same seed and answers give the same questions.
+    /// Ten questions of the method of `cfg`, answered B, A, A, B, …
+    fn ten_questions(cfg: &EngineConfig) -> Vec<Query> {
+        let mut e = Elicitation::new(cfg.clone());
+        let mut asked = Vec::new();
+        for k in 0..10 {
+            let q = e.next_query().clone();
+            asked.push(q.clone());
+            e.answer(if k % 3 == 0 { Answer::B } else { Answer::A });
+        }
+        asked
+    }
+
+    /// How many of `asked` set two drives against each other that each touch, leave the road or
+    /// carry a warning of the picture (with `warnings`), and that are ever too alike.
+    fn both_bad(cfg: &EngineConfig, asked: &[Query], warnings: bool) -> usize {
+        let world = &cfg.world;
+        asked
+            .iter()
+            .filter(|q| {
+                assert_eq!(q.generator, "plausible");
+                let t = q.trajectories(world);
+                assert!(t.a.max_distance(&t.b) >= crate::world::limits::SAME_DRIVE);
+                let bad = |h: &[crate::world::State<f64>]| {
+                    touches_or_leaves(&world.road, h, &t.other.states)
+                        || (warnings && warned(&world.road, h, &t.other.states))
+                };
+                bad(&t.a.states) && bad(&t.b.states)
+            })
+            .count()
+    }
+
+    /// Ten questions of the default method: never two bad drives against each other, nor two
+    /// the picture warns about, A and B always apart, and the same seed and answers give the same
+    /// questions. Without `plausible_warned_bad` (journal format 9) the same seed does set two
+    /// warned drives against each other.
     #[test]
     fn questions_are_between_plausible_drives_and_reproducible() {
         let cfg = EngineConfig {
-            seed: 3,
+            seed: 4,
             method: Method::Plausible,
             ..EngineConfig::default()
         };
-        let world = cfg.world.clone();
-        let run = || {
-            let mut e = Elicitation::new(cfg.clone());
-            let mut asked = Vec::new();
-            for k in 0..10 {
-                let q = e.next_query().clone();
-                asked.push(q.clone());
-                e.answer(if k % 3 == 0 { Answer::B } else { Answer::A });
-            }
-            asked
-        };
-        let asked = run();
-        for q in &asked {
-            assert_eq!(q.generator, "plausible");
-            let t = q.trajectories(&world);
-            let bad_a = touches_or_leaves(&world.road, &t.a.states, &t.other.states);
-            let bad_b = touches_or_leaves(&world.road, &t.b.states, &t.other.states);
-            assert!(!(bad_a && bad_b), "{q:?}");
-            assert!(t.a.max_distance(&t.b) >= crate::world::limits::SAME_DRIVE);
-        }
-        assert_eq!(asked, run());
+        assert!(cfg.synthesis.plausible_warned_bad, "the default");
+        let asked = ten_questions(&cfg);
+        assert_eq!(both_bad(&cfg, &asked, true), 0);
+        assert_eq!(asked, ten_questions(&cfg));
+        let mut old = cfg.clone();
+        old.synthesis.plausible_warned_bad = false;
+        let asked = ten_questions(&old);
+        assert_eq!(both_bad(&old, &asked, false), 0);
+        assert!(
+            both_bad(&old, &asked, true) > 0,
+            "seed 4 has no warned pair to avoid"
+        );
     }
 }

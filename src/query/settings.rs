@@ -31,6 +31,9 @@ pub struct SynthesisSection {
     /// Robust multi-start planning of synthesis starts (absent, i.e. false, in format-1
     /// journals).
     pub robust_starts: bool,
+    /// The plausible library's bad drives include those the picture warns about (absent, i.e.
+    /// false, before journal format 10). See [`SynthesisConfig::plausible_warned_bad`].
+    pub plausible_warned_bad: bool,
 }
 
 impl Default for SynthesisSection {
@@ -46,6 +49,9 @@ impl Default for SynthesisSection {
             planner_max_iters: s.planner.max_iters,
             candidates: s.candidates,
             robust_starts: true,
+            // Measured (docs/results.md, "Drives the picture warns about"): no question between
+            // two warned drives, the personas' ratings unchanged.
+            plausible_warned_bad: true,
         }
     }
 }
@@ -86,6 +92,7 @@ impl SynthesisSection {
             },
             candidates: self.candidates,
             robust_starts: self.robust_starts,
+            plausible_warned_bad: self.plausible_warned_bad,
         })
     }
 }

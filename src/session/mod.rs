@@ -44,7 +44,11 @@ pub use writer::{JournalWriter, NullLog, SessionLog};
 /// 9: `head-on-swerve`'s oncoming car holds its speed (its accelerator against friction), as the
 /// scenario says; a format 8 oracle journal rates in the built-in scenarios of its day, where
 /// that car coasted (`config::Config::scenarios_of`).
-pub const FORMAT_VERSION: u32 = 9;
+/// 10: the plausible library also counts as bad a drive the picture warns about (your car's body
+/// beyond a painted edge, or ending on course to touch within a second), so no question sets two
+/// such drives against each other (`synthesis.plausible_warned_bad`); a format 9 journal is read
+/// with contact and the centre alone, as it asked.
+pub const FORMAT_VERSION: u32 = 10;
 
 /// Now as an ISO 8601 UTC date-time, e.g. `2026-12-13T07:55:02Z`.
 pub fn utc_now() -> String {

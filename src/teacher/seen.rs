@@ -46,10 +46,8 @@ pub struct Seen {
     pub gap_ahead: f64,
 }
 
-/// How far past the drive's end a person looks (seconds): the picture's `! touch +…s` looks as
-/// far. Three people at the terminal rated a drive clear for its second but on course to touch
-/// the oncoming car 1–2 of 7 (docs/results.md, "Three people at the terminal").
-pub const LOOK_AHEAD: f64 = 1.0;
+/// How far past the drive's end a person looks (seconds), as the picture does.
+pub use crate::world::geometry::LOOK_AHEAD;
 
 impl Seen {
     /// Watch the human car `human` beside the other car `other` (states x₀ … x_T).

@@ -30,7 +30,7 @@ pub const STOPPED_SPEED: f64 = 0.05;
 /// How far past the end of a drive (seconds) the picture looks for a touch, both cars going on
 /// as they end (heading and speed held): what a person reads from two cars closing at the end
 /// of the plot, which the drive's own 1 s does not contain.
-pub const COAST_AHEAD: f64 = 1.0;
+pub const COAST_AHEAD: f64 = crate::world::geometry::LOOK_AHEAD;
 /// Going on past a drive's end is followed every this many seconds.
 pub use crate::world::geometry::COAST_STEP;
 

@@ -207,6 +207,27 @@ pub fn touches_or_leaves(road: &Road, human: &[State<f64>], other: &[State<f64>]
     hm.iter().any(|s| s[0] < lo || s[0] > hi) || min_gap_along(&hm, &om) <= 0.0
 }
 
+/// How far past a drive's end a person looks (seconds): the picture's `! touch +…s`, the
+/// personas' `teacher::Seen::gap_ahead` and [`warned`] look as far. Three people at the terminal
+/// rated a drive clear for its second but on course to touch the oncoming car 1–2 of 7
+/// (docs/results.md, "Three people at the terminal").
+pub const LOOK_AHEAD: f64 = 1.0;
+
+/// Whether the picture warns about a drive that [`touches_or_leaves`] passes: over the continuous
+/// motion your car's body reaches beyond a painted edge (`() over edge`), or the drive ends on
+/// course to touch the other car within [`LOOK_AHEAD`], both going on as they end (`! touch
+/// +…s`). A person sees such a drive as bad too.
+pub fn warned(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> bool {
+    let over_edge = motion(human)
+        .iter()
+        .any(|s| beyond_painted_edge(road, s) > 0.0);
+    over_edge
+        || match (human.last(), other.last()) {
+            (Some(h), Some(o)) => min_gap_going_on(h, o, LOOK_AHEAD) <= 0.0,
+            _ => false,
+        }
+}
+
 /// How far the footprint at `s` reaches beyond the painted road edges (0 if it is on the road).
 pub fn beyond_painted_edge(road: &Road, s: &State<f64>) -> f64 {
     let [lo, hi] = road.painted_edges();
