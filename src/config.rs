@@ -89,10 +89,13 @@ impl Config {
     /// everything else (world, oracle, TUI, synthesis limits) stays. Err names the presets.
     pub fn apply_preset(&mut self, name: &str) -> Result<(), String> {
         // The learner's settings a preset fixes: the world, the answer model, the sampler, the
-        // acquisition and the planning of synthesis starts; and how often `oracle` measures the
+        // acquisition and the planning of synthesis starts; how often `oracle` measures the
         // relative reward (the paper's world and road-6 every 10 answers, as they always did;
-        // the road world after the last).
-        let (model, posterior, acquisition, robust, method, relative_every) = match name {
+        // the road world after the last); and whether the plausible library counts the drives
+        // the picture warns about as bad (from format 10; the paper's world and road-6 ask as
+        // before, so their presets reproduce earlier releases with any method).
+        let (model, posterior, acquisition, robust, method, relative_every, warned_bad) = match name
+        {
             // The paper's exact method and world (Sec. IV–VI, and the original code's sampler
             // settings and single-start planning).
             "paper" => (
@@ -102,6 +105,7 @@ impl Config {
                 false,
                 Method::Active,
                 10,
+                false,
             ),
             // drivepref's defaults: the road world and the best combination measured
             // (docs/results.md).
@@ -112,6 +116,7 @@ impl Config {
                 true,
                 Method::Plausible,
                 0,
+                true,
             ),
             // The defaults of journal formats 2–4: the six-feature road world, its unit-ball
             // prior and active synthesis (to compare against, and what old journals ran).
@@ -125,6 +130,7 @@ impl Config {
                 true,
                 Method::Active,
                 10,
+                false,
             ),
             _ => {
                 return Err(format!(
@@ -141,6 +147,7 @@ impl Config {
         self.posterior = posterior;
         self.synthesis.acquisition = acquisition;
         self.synthesis.robust_starts = robust;
+        self.synthesis.plausible_warned_bad = warned_bad;
         self.oracle.method = method.name().into();
         self.oracle.relative_every = relative_every;
         Ok(())

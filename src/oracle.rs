@@ -71,6 +71,10 @@ pub struct StepReport {
     /// Both options touch the other car or leave the road (`world::geometry::touches_or_leaves`):
     /// a question between two bad drives. False for a query without trajectories.
     pub both_bad: bool,
+    /// Both options are bad or carry a warning of the picture ([`both_bad_or_warned`]); not in
+    /// `--json`'s lines (`experiment`'s summary reports it).
+    #[serde(skip)]
+    pub both_warned: bool,
 }
 
 /// When a run measures relative reward: after every `every` answers (none if 0), after the last,
@@ -136,6 +140,22 @@ pub fn both_bad(world: &crate::world::World, query: &Query) -> bool {
     let t = query.trajectories(world);
     touches_or_leaves(&world.road, &t.a.states, &t.other.states)
         && touches_or_leaves(&world.road, &t.b.states, &t.other.states)
+}
+
+/// Whether both options of `query` are bad as [`both_bad`] counts it, or carry a warning of the
+/// picture (`world::geometry::warned`: the body over a painted edge, on course to touch within a
+/// second): a question a person sees as between two bad drives.
+pub fn both_bad_or_warned(world: &crate::world::World, query: &Query) -> bool {
+    use crate::world::geometry::{touches_or_leaves, warned};
+    if query.query_vars().is_none() {
+        return false;
+    }
+    let t = query.trajectories(world);
+    let bad = |h: &[crate::world::State<f64>]| {
+        touches_or_leaves(&world.road, h, &t.other.states)
+            || warned(&world.road, h, &t.other.states)
+    };
+    bad(&t.a.states) && bad(&t.b.states)
 }
 
 /// One headless run, as [`run`] is asked to make it.
@@ -219,6 +239,7 @@ pub fn run(
             answer_probability,
             relative_reward,
             both_bad,
+            both_warned: both_bad_or_warned(&engine.config().world, &query),
         };
         if on_step(&report, engine).is_break() {
             return Ok(summarize(engine, w_true, &times, bad, last_relative));

@@ -330,3 +330,49 @@ fn presets_and_teachers_form_groups() {
         stderr(&bad)
     );
 }
+
+/// `summary.md` counts, per arm, the questions between two bad drives as the personas see them
+/// and as a person sees them (bad, or with the picture's warning): in the road world the
+/// plausible method asks neither, active synthesis some, and every bad pair is a warned pair too.
+/// (`--preset paper`, the experiment's default, asks as releases before journal format 10 did.)
+#[test]
+fn the_summary_counts_questions_between_bad_and_warned_drives() {
+    let dir = temp_dir("experiment-warned");
+    let out = dir.join("results");
+    let o = run(&[
+        "experiment",
+        "--presets",
+        "default",
+        "--methods",
+        "active,plausible",
+        "--runs",
+        "2",
+        "--queries",
+        "10",
+        "--checkpoints",
+        "5",
+        "--quiet",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(out.join("summary.md")).expect("summary.md");
+    assert!(
+        summary.contains("| arm | both bad | both bad or warned |"),
+        "{summary}"
+    );
+    let shares = |arm: &str| -> (f64, f64) {
+        let line = summary
+            .lines()
+            .find(|l| l.starts_with(&format!("| {arm} |")) && l.matches('|').count() == 4)
+            .unwrap_or_else(|| panic!("no row for {arm}: {summary}"));
+        let cells: Vec<f64> = line
+            .split('|')
+            .filter_map(|c| c.trim().parse().ok())
+            .collect();
+        (cells[0], cells[1])
+    };
+    assert_eq!(shares("plausible"), (0.0, 0.0));
+    let (bad, warned) = shares("active");
+    assert!(warned > 0.0 && warned >= bad, "active: {bad} {warned}");
+}

@@ -127,6 +127,9 @@ pub struct RunResult {
     pub disagreements: usize,
     /// Queries whose both options touch the other car or leave the road.
     pub both_bad: usize,
+    /// Queries whose both options do so or carry a warning of the picture
+    /// (`oracle::both_bad_or_warned`).
+    pub both_warned: usize,
     /// Samples of the prior (before any answer) and of the final posterior.
     pub prior: Vec<Weights>,
     pub posterior: Vec<Weights>,
@@ -342,6 +345,7 @@ fn run_one(
     let mut relative_prior = Vec::with_capacity(plan.queries);
     let mut disagreements = 0usize;
     let mut both_bad = 0usize;
+    let mut both_warned = 0usize;
     let spec = oracle::Run {
         w_true: &a.w_true,
         queries: plan.queries,
@@ -376,6 +380,7 @@ fn run_one(
             let ideal = crate::teacher::ideal_answer(&a.w_true, &step.psi);
             disagreements += usize::from(step.answer != ideal);
             both_bad += usize::from(step.both_bad);
+            both_warned += usize::from(step.both_warned);
             on_answer();
             if cancel.load(Ordering::Relaxed) {
                 ControlFlow::Break(())
@@ -403,6 +408,7 @@ fn run_one(
         ms,
         disagreements,
         both_bad,
+        both_warned,
         prior,
         posterior: engine.samples().w.clone(),
         likert,

@@ -384,20 +384,27 @@ fn write_both_bad(s: &mut String, plan: &Plan, outcome: &Outcome) {
         s,
         "\n## Questions between two bad drives\n\nThe share of queries whose both options \
          touch the other car or leave the road (footprints over the continuous motion, as the \
-         personas see it; `both_bad` of `oracle`).\n"
+         personas see it; `both_bad` of `oracle`), and the share whose both options do so or \
+         carry a warning of the picture, as a person sees them: the body over a painted edge \
+         (`() over edge`), on course to touch within a second (`! touch +…s`).\n"
     );
-    let _ = writeln!(s, "| arm | both bad |\n| --- | --- |");
+    let _ = writeln!(
+        s,
+        "| arm | both bad | both bad or warned |\n| --- | --- | --- |"
+    );
     for (i, _) in plan.arms.iter().enumerate() {
         let asked: usize = runs_of(outcome, i).map(|r| r.m.len()).sum();
         if asked == 0 {
             continue;
         }
         let bad: usize = runs_of(outcome, i).map(|r| r.both_bad).sum();
+        let warned: usize = runs_of(outcome, i).map(|r| r.both_warned).sum();
         let _ = writeln!(
             s,
-            "| {} | {:.3} |",
+            "| {} | {:.3} | {:.3} |",
             arm_name(plan, i),
-            bad as f64 / asked as f64
+            bad as f64 / asked as f64,
+            warned as f64 / asked as f64
         );
     }
 }
@@ -835,6 +842,7 @@ mod tests {
             ms: vec![1.0, 1.0],
             disagreements: 0,
             both_bad: 0,
+            both_warned: 0,
             prior: Vec::new(),
             posterior: Vec::new(),
             likert: Some(LikertRun {

@@ -245,8 +245,8 @@ impl Default for SynthesisConfig {
             },
             candidates: 50,
             robust_starts: false,
-            // The plausible method's (the paper's methods never read it).
-            plausible_warned_bad: true,
+            // As `--preset paper` asks (and every release before journal format 10).
+            plausible_warned_bad: false,
         }
     }
 }

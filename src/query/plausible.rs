@@ -12,12 +12,12 @@
 //! leave the road (as a person sees it: footprints over the continuous motion), or that the
 //! picture warns about (the body over a painted edge, on course to touch within a second:
 //! `synthesis.plausible_warned_bad`, journal format 10 on), are never set against each other:
-//! one option of every question is a drive a person could accept. For each query, every posterior sample votes for its best
-//! drive in every scenario; the [`SHORTLIST`] most voted of a scenario, and in the
-//! [`REFINED_SCENARIOS`] where the votes split most the drives of [`REFINED_PER_SCENARIO`]
-//! posterior samples (planned from the drive each voted for), are the candidates, and the best
-//! pair of a scenario by the acquisition is asked (A and B in random order). The generator holds no state
-//! between queries beyond the library, which is a function of the run's seed: a query depends
+//! one option of every question is a drive a person could accept. For each query, every
+//! posterior sample votes for its best drive in every scenario; the [`SHORTLIST`] most voted of a
+//! scenario, and in the [`REFINED_SCENARIOS`] where the votes split most the drives of
+//! [`REFINED_PER_SCENARIO`] posterior samples (planned from the drive each voted for), are the
+//! candidates, and the best pair of a scenario by the acquisition is asked (A and B in random
+//! order). The generator holds no state between queries beyond the library, which is a function of the run's seed: a query depends
 //! only on the seed and the answers, as every other method's.
 
 use super::{Context, Query, QueryGenerator, SynthesisConfig};
@@ -381,7 +381,7 @@ mod tests {
     }
 
     /// How many of `asked` set two drives against each other that each touch, leave the road or
-    /// carry a warning of the picture (with `warnings`), and that are ever too alike.
+    /// carry a warning of the picture (with `warnings`), asserting A and B are never too alike.
     fn both_bad(cfg: &EngineConfig, asked: &[Query], warnings: bool) -> usize {
         let world = &cfg.world;
         asked

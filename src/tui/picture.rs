@@ -360,6 +360,11 @@ pub(crate) mod tests {
         assert!((0.6..=0.675).contains(&t), "{t}");
         let note = seen.note(&road, 0.2);
         assert!(note.contains(&format!("! touch +{t:.1}s")), "{note}");
+        // The plausible library's `warned` reads the same warning (and none where it is absent).
+        let warned = |h: &Trajectory, o: &Trajectory| {
+            crate::world::geometry::warned(&road, &h.states, &o.states)
+        };
+        assert!(warned(&h, &o));
         // Only of the whole drive: a step before the end, the plot has not ended.
         assert_eq!(
             Happenings::up_to(&road, &h, &o, HORIZON - 1, x_range).touch_after,
@@ -372,6 +377,7 @@ pub(crate) mod tests {
             .touch_after
             .expect("catching up");
         assert!((0.375..=0.43).contains(&t), "{t}");
+        assert!(warned(&h, &o));
         // Beside, or too far to meet within a second, or already touching: nothing to add.
         let (h, o) = (straight(0.0, 0.0, 0.1), straight(0.13, 0.0, 0.1));
         assert_eq!(
@@ -383,6 +389,7 @@ pub(crate) mod tests {
             Happenings::up_to(&road, &h, &o, HORIZON, x_range).touch_after,
             None
         );
+        assert!(!warned(&h, &o));
         let (h, o) = (straight(0.0, 0.0, 0.16), straight(0.0, 0.3, 0.05));
         let seen = Happenings::up_to(&road, &h, &o, HORIZON, x_range);
         assert!(seen.contact.is_some() && seen.touch_after.is_none());

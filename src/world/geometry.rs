@@ -213,10 +213,11 @@ pub fn touches_or_leaves(road: &Road, human: &[State<f64>], other: &[State<f64>]
 /// (docs/results.md, "Three people at the terminal").
 pub const LOOK_AHEAD: f64 = 1.0;
 
-/// Whether the picture warns about a drive that [`touches_or_leaves`] passes: over the continuous
-/// motion your car's body reaches beyond a painted edge (`() over edge`), or the drive ends on
-/// course to touch the other car within [`LOOK_AHEAD`], both going on as they end (`! touch
-/// +…s`). A person sees such a drive as bad too.
+/// Whether the picture warns about a drive (meant for one that [`touches_or_leaves`] passes; on a
+/// touching drive the picture shows the touch instead): over the continuous motion your car's
+/// body reaches beyond a painted edge (`() over edge`), or the drive ends on course to touch the
+/// other car within [`LOOK_AHEAD`], both going on as they end (`! touch +…s`). A person sees such
+/// a drive as bad too.
 pub fn warned(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> bool {
     let over_edge = motion(human)
         .iter()
@@ -328,5 +329,26 @@ mod tests {
         assert!((on_edge - 0.0375).abs() < 1e-12, "{on_edge}");
         let left = beyond_painted_edge(&road, &[-0.3, 0.0, UP, 0.5]);
         assert!((left - (0.3 + 0.0375 - 0.195)).abs() < 1e-12, "{left}");
+    }
+
+    /// The picture's two warnings by hand, on drives `touches_or_leaves` passes: a body over the
+    /// edge with the centre on the road, and an end on course to touch a stopped car ahead.
+    #[test]
+    fn warned_by_hand() {
+        let road = Road::default();
+        let far = [[0.0, 2.0, UP, 0.0], [0.0, 2.0, UP, 0.0]];
+        let middle = [[0.0, 0.0, UP, 0.5], [0.0, 0.05, UP, 0.5]];
+        assert!(!touches_or_leaves(&road, &middle, &far) && !warned(&road, &middle, &far));
+        // The centre stays within 0.195, the side (half a width, 0.0375, out) crosses it.
+        let over = [[0.15, 0.0, UP, 0.5], [0.17, 0.05, UP, 0.5]];
+        assert!(!touches_or_leaves(&road, &over, &far) && warned(&road, &over, &far));
+        let inside = [[0.14, 0.0, UP, 0.5], [0.15, 0.05, UP, 0.5]];
+        assert!(!warned(&road, &inside, &far));
+        // A car stopped 0.30 ahead at the end (a gap of 0.15): at 0.5 it closes that in 0.3 s.
+        let stopped = [[0.0, 0.35, UP, 0.0], [0.0, 0.35, UP, 0.0]];
+        assert!(!touches_or_leaves(&road, &middle, &stopped) && warned(&road, &middle, &stopped));
+        // 0.80 ahead at the end (a gap of 0.65) is beyond the 0.5 it travels in the second.
+        let distant = [[0.0, 0.85, UP, 0.0], [0.0, 0.85, UP, 0.0]];
+        assert!(!warned(&road, &middle, &distant));
     }
 }
