@@ -71,7 +71,7 @@ pub struct StepReport {
     /// Both options touch the other car or leave the road (`world::geometry::touches_or_leaves`):
     /// a question between two bad drives. False for a query without trajectories.
     pub both_bad: bool,
-    /// Both options are bad or carry a warning of the picture ([`both_bad_or_warned`]); not in
+    /// Both options are bad or carry a warning of the picture ([`BothBad::or_warned`]); not in
     /// `--json`'s lines (`experiment`'s summary reports it).
     #[serde(skip)]
     pub both_warned: bool,
@@ -131,31 +131,36 @@ pub struct Summary {
     pub both_bad: Option<f64>,
 }
 
-/// Whether both options of `query` touch the other car or leave the road, as a person sees it.
-pub fn both_bad(world: &crate::world::World, query: &Query) -> bool {
-    use crate::world::geometry::touches_or_leaves;
-    if query.query_vars().is_none() {
-        return false;
-    }
-    let t = query.trajectories(world);
-    touches_or_leaves(&world.road, &t.a.states, &t.other.states)
-        && touches_or_leaves(&world.road, &t.b.states, &t.other.states)
+/// Whether both options of a query are bad drives (both false for a query without
+/// trajectories).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BothBad {
+    /// Both touch the other car or leave the road (`world::geometry::touches_or_leaves`).
+    pub bad: bool,
+    /// Both do so or carry a warning of the picture (`world::geometry::warned`: the body over a
+    /// painted edge, on course to touch within a second): as a person sees them.
+    pub or_warned: bool,
 }
 
-/// Whether both options of `query` are bad as [`both_bad`] counts it, or carry a warning of the
-/// picture (`world::geometry::warned`: the body over a painted edge, on course to touch within a
-/// second): a question a person sees as between two bad drives.
-pub fn both_bad_or_warned(world: &crate::world::World, query: &Query) -> bool {
+/// Whether both options of `query` are bad drives, as the personas and as a person see them (the
+/// query rolled out once).
+pub fn both_bad(world: &crate::world::World, query: &Query) -> BothBad {
     use crate::world::geometry::{touches_or_leaves, warned};
     if query.query_vars().is_none() {
-        return false;
+        return BothBad::default();
     }
     let t = query.trajectories(world);
-    let bad = |h: &[crate::world::State<f64>]| {
-        touches_or_leaves(&world.road, h, &t.other.states)
-            || warned(&world.road, h, &t.other.states)
-    };
-    bad(&t.a.states) && bad(&t.b.states)
+    let other = &t.other.states;
+    let (a, b) = (&t.a.states, &t.b.states);
+    let (bad_a, bad_b) = (
+        touches_or_leaves(&world.road, a, other),
+        touches_or_leaves(&world.road, b, other),
+    );
+    BothBad {
+        bad: bad_a && bad_b,
+        or_warned: (bad_a || warned(&world.road, a, other))
+            && (bad_b || warned(&world.road, b, other)),
+    }
 }
 
 /// One headless run, as [`run`] is asked to make it.
@@ -219,7 +224,10 @@ pub fn run(
             probability: Some(answer_probability),
         })?;
         times.push(timing.total_ms());
-        let both_bad = both_bad(&engine.config().world, &query);
+        let BothBad {
+            bad: both_bad,
+            or_warned: both_warned,
+        } = both_bad(&engine.config().world, &query);
         bad += usize::from(both_bad);
         let n = k + 1;
         let relative_reward = relative
@@ -239,7 +247,7 @@ pub fn run(
             answer_probability,
             relative_reward,
             both_bad,
-            both_warned: both_bad_or_warned(&engine.config().world, &query),
+            both_warned,
         };
         if on_step(&report, engine).is_break() {
             return Ok(summarize(engine, w_true, &times, bad, last_relative));

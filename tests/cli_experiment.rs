@@ -7,6 +7,14 @@ use common::{run, stderr, stdout, temp_dir};
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// `drivepref experiment ARGS --quiet --out OUT`.
+fn experiment_into(out: &Path, args: &[&str]) -> std::process::Output {
+    let mut all = vec!["experiment"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--quiet", "--out", out.to_str().expect("utf-8")]);
+    run(&all)
+}
+
 /// (method, run) → m per query, read back from m.csv.
 fn read_csv(path: &Path) -> BTreeMap<(String, usize), Vec<f64>> {
     let text = std::fs::read_to_string(path).expect("m.csv");
@@ -71,22 +79,21 @@ fn svg_texts(path: &Path) -> (Vec<String>, usize) {
 fn tiny_experiment_writes_every_file_and_its_t_test_is_right() {
     let dir = temp_dir("experiment");
     let out = dir.join("results");
-    let o = run(&[
-        "experiment",
-        "--methods",
-        "active,non-active",
-        "--runs",
-        "2",
-        "--queries",
-        "10",
-        "--seed",
-        "10",
-        "--checkpoints",
-        "5",
-        "--quiet",
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
+    let o = experiment_into(
+        &out,
+        &[
+            "--methods",
+            "active,non-active",
+            "--runs",
+            "2",
+            "--queries",
+            "10",
+            "--seed",
+            "10",
+            "--checkpoints",
+            "5",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     for f in ["m.csv", "summary.md", "convergence.svg", "weights.svg"] {
         assert!(stdout(&o).contains(&format!("wrote {}", out.join(f).display())));
@@ -196,19 +203,18 @@ fn tiny_experiment_writes_every_file_and_its_t_test_is_right() {
 #[test]
 fn abstract_queries_add_feature_space_arms() {
     let out = temp_dir("experiment-abstract").join("r");
-    let o = run(&[
-        "experiment",
-        "--methods",
-        "active,non-synthesis",
-        "--runs",
-        "1",
-        "--queries",
-        "5",
-        "--abstract",
-        "--quiet",
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
+    let o = experiment_into(
+        &out,
+        &[
+            "--methods",
+            "active,non-synthesis",
+            "--runs",
+            "1",
+            "--queries",
+            "5",
+            "--abstract",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let csv = std::fs::read_to_string(out.join("m.csv")).expect("m.csv");
     let space = |l: &str| l.split(',').nth(7).unwrap_or("").to_string();
@@ -286,22 +292,21 @@ fn bad_flags_are_exit_2() {
 #[test]
 fn presets_and_teachers_form_groups() {
     let out = temp_dir("experiment-groups").join("r");
-    let o = run(&[
-        "experiment",
-        "--methods",
-        "active",
-        "--presets",
-        "default,paper",
-        "--teacher",
-        "ideal,flip:0.2",
-        "--runs",
-        "1",
-        "--queries",
-        "5",
-        "--quiet",
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
+    let o = experiment_into(
+        &out,
+        &[
+            "--methods",
+            "active",
+            "--presets",
+            "default,paper",
+            "--teacher",
+            "ideal,flip:0.2",
+            "--runs",
+            "1",
+            "--queries",
+            "5",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let csv = std::fs::read_to_string(out.join("m.csv")).expect("m.csv");
     for group in [
@@ -339,22 +344,21 @@ fn presets_and_teachers_form_groups() {
 fn the_summary_counts_questions_between_bad_and_warned_drives() {
     let dir = temp_dir("experiment-warned");
     let out = dir.join("results");
-    let o = run(&[
-        "experiment",
-        "--presets",
-        "default",
-        "--methods",
-        "active,plausible",
-        "--runs",
-        "2",
-        "--queries",
-        "10",
-        "--checkpoints",
-        "5",
-        "--quiet",
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
+    let o = experiment_into(
+        &out,
+        &[
+            "--presets",
+            "default",
+            "--methods",
+            "active,plausible",
+            "--runs",
+            "2",
+            "--queries",
+            "10",
+            "--checkpoints",
+            "5",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let summary = std::fs::read_to_string(out.join("summary.md")).expect("summary.md");
     assert!(

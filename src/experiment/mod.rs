@@ -128,7 +128,7 @@ pub struct RunResult {
     /// Queries whose both options touch the other car or leave the road.
     pub both_bad: usize,
     /// Queries whose both options do so or carry a warning of the picture
-    /// (`oracle::both_bad_or_warned`).
+    /// (`oracle::BothBad::or_warned`).
     pub both_warned: usize,
     /// Samples of the prior (before any answer) and of the final posterior.
     pub prior: Vec<Weights>,

@@ -24,10 +24,10 @@ use super::{Context, Query, QueryGenerator, SynthesisConfig};
 use crate::plan::plan_quick;
 use crate::reward::{Weights, norm};
 use crate::rng::{Purpose, Stream};
-use crate::world::geometry::{touches_or_leaves, warned};
+use crate::world::geometry::bad_drive;
 use crate::world::limits::{SAME_DRIVE, answerable_states, human_states_plausible};
 use crate::world::query_vars::clip_to_unit_ball;
-use crate::world::{Control, HORIZON, QueryVars, Scenario, State, Trajectory, World};
+use crate::world::{Control, HORIZON, QueryVars, Scenario, Trajectory, World};
 use rayon::prelude::*;
 
 /// Scenario starts in the library.
@@ -97,8 +97,9 @@ struct Drive {
     human: Trajectory,
     /// Φ of the drive (unclipped).
     phi: Weights,
-    /// It touches the other car or leaves the road, or the picture warns about it ([`is_bad`]):
-    /// never set against another such drive.
+    /// It touches the other car or leaves the road, or (with `synthesis.plausible_warned_bad`)
+    /// the picture warns about it (`world::geometry::bad_drive`): never set against another such
+    /// drive.
     bad: bool,
 }
 
@@ -148,7 +149,7 @@ fn drive_for(
 
 impl Drive {
     /// The drive of `controls`, if it meets the world's limits (your car in the drawn pane,
-    /// `limits::HUMAN_LIMIT`; moving forward); bad as `cfg` counts it ([`is_bad`]).
+    /// `limits::HUMAN_LIMIT`; moving forward); bad as `cfg` counts it.
     fn of(
         world: &World,
         cfg: &SynthesisConfig,
@@ -158,24 +159,17 @@ impl Drive {
     ) -> Option<Self> {
         let human = scenario.human_trajectory(world, &controls);
         human_states_plausible(world, &human.states).then(|| Drive {
-            bad: is_bad(world, cfg, &human.states, &other.states),
+            bad: bad_drive(
+                &world.road,
+                &human.states,
+                &other.states,
+                cfg.plausible_warned_bad,
+            ),
             phi: world.features(&human.states, &other.states),
             controls,
             human,
         })
     }
-}
-
-/// Whether the library counts a drive bad: it touches the other car or leaves the road, or (with
-/// `synthesis.plausible_warned_bad`) the picture warns about it (`world::geometry::warned`).
-fn is_bad(
-    world: &World,
-    cfg: &SynthesisConfig,
-    human: &[State<f64>],
-    other: &[State<f64>],
-) -> bool {
-    touches_or_leaves(&world.road, human, other)
-        || (cfg.plausible_warned_bad && warned(&world.road, human, other))
 }
 
 fn build_library(ctx: &Context<'_>, cfg: &SynthesisConfig, seed: u64) -> Vec<Entry> {
@@ -364,9 +358,9 @@ impl QueryGenerator for PlausibleDrives {
 #[cfg(test)]
 mod tests {
     use crate::elicit::{Elicitation, EngineConfig};
+    use crate::oracle::both_bad;
     use crate::query::{Method, Query};
     use crate::reward::Answer;
-    use crate::world::geometry::{touches_or_leaves, warned};
 
     /// Ten questions of the method of `cfg`, answered B, A, A, B, …
     fn ten_questions(cfg: &EngineConfig) -> Vec<Query> {
@@ -382,19 +376,15 @@ mod tests {
 
     /// How many of `asked` set two drives against each other that each touch, leave the road or
     /// carry a warning of the picture (with `warnings`), asserting A and B are never too alike.
-    fn both_bad(cfg: &EngineConfig, asked: &[Query], warnings: bool) -> usize {
-        let world = &cfg.world;
+    fn both_bad_count(cfg: &EngineConfig, asked: &[Query], warnings: bool) -> usize {
         asked
             .iter()
             .filter(|q| {
                 assert_eq!(q.generator, "plausible");
-                let t = q.trajectories(world);
+                let t = q.trajectories(&cfg.world);
                 assert!(t.a.max_distance(&t.b) >= crate::world::limits::SAME_DRIVE);
-                let bad = |h: &[crate::world::State<f64>]| {
-                    touches_or_leaves(&world.road, h, &t.other.states)
-                        || (warnings && warned(&world.road, h, &t.other.states))
-                };
-                bad(&t.a.states) && bad(&t.b.states)
+                let both = both_bad(&cfg.world, q);
+                if warnings { both.or_warned } else { both.bad }
             })
             .count()
     }
@@ -412,14 +402,14 @@ mod tests {
         };
         assert!(cfg.synthesis.plausible_warned_bad, "the default");
         let asked = ten_questions(&cfg);
-        assert_eq!(both_bad(&cfg, &asked, true), 0);
+        assert_eq!(both_bad_count(&cfg, &asked, true), 0);
         assert_eq!(asked, ten_questions(&cfg));
         let mut old = cfg.clone();
         old.synthesis.plausible_warned_bad = false;
         let asked = ten_questions(&old);
-        assert_eq!(both_bad(&old, &asked, false), 0);
+        assert_eq!(both_bad_count(&old, &asked, false), 0);
         assert!(
-            both_bad(&old, &asked, true) > 0,
+            both_bad_count(&old, &asked, true) > 0,
             "seed 4 has no warned pair to avoid"
         );
     }

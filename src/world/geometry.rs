@@ -202,9 +202,17 @@ pub fn min_gap_along(human: &[State<f64>], other: &[State<f64>]) -> f64 {
 /// Whether a drive is bad whatever the taste, as the personas see it: over the continuous
 /// motion, the footprints touch, or your car's centre crosses a painted road edge.
 pub fn touches_or_leaves(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> bool {
+    bad_drive(road, human, other, false)
+}
+
+/// [`touches_or_leaves`], or (with `warnings`) [`warned`]: a drive bad as a person sees it, the
+/// motions sampled once.
+pub fn bad_drive(road: &Road, human: &[State<f64>], other: &[State<f64>], warnings: bool) -> bool {
     let [lo, hi] = road.painted_edges();
     let (hm, om) = (motion(human), motion(other));
-    hm.iter().any(|s| s[0] < lo || s[0] > hi) || min_gap_along(&hm, &om) <= 0.0
+    hm.iter().any(|s| s[0] < lo || s[0] > hi)
+        || min_gap_along(&hm, &om) <= 0.0
+        || (warnings && (over_edge(road, &hm) || ends_on_course_to_touch(human, other)))
 }
 
 /// How far past a drive's end a person looks (seconds): the picture's `! touch +…s`, the
@@ -219,14 +227,20 @@ pub const LOOK_AHEAD: f64 = 1.0;
 /// other car within [`LOOK_AHEAD`], both going on as they end (`! touch +…s`). A person sees such
 /// a drive as bad too.
 pub fn warned(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> bool {
-    let over_edge = motion(human)
-        .iter()
-        .any(|s| beyond_painted_edge(road, s) > 0.0);
-    over_edge
-        || match (human.last(), other.last()) {
-            (Some(h), Some(o)) => min_gap_going_on(h, o, LOOK_AHEAD) <= 0.0,
-            _ => false,
-        }
+    over_edge(road, &motion(human)) || ends_on_course_to_touch(human, other)
+}
+
+/// Some sample of the motion `hm` (of [`motion`]) has the body beyond a painted edge.
+fn over_edge(road: &Road, hm: &[State<f64>]) -> bool {
+    hm.iter().any(|s| beyond_painted_edge(road, s) > 0.0)
+}
+
+/// The two drives end on course to touch within [`LOOK_AHEAD`], both going on as they end.
+fn ends_on_course_to_touch(human: &[State<f64>], other: &[State<f64>]) -> bool {
+    match (human.last(), other.last()) {
+        (Some(h), Some(o)) => min_gap_going_on(h, o, LOOK_AHEAD) <= 0.0,
+        _ => false,
+    }
 }
 
 /// How far the footprint at `s` reaches beyond the painted road edges (0 if it is on the road).
