@@ -422,7 +422,14 @@ fn draw_summary(app: &App, frame: &mut Frame, area: Rect) {
     lines.push(Line::raw(""));
     lines.push(Line::raw(match summary.anova {
         Some((f, d1, d2, p)) => {
-            format!("One-way ANOVA of rating on condition: F({d1}, {d2}) = {f:.2}, p = {p:.4}")
+            // Four decimals, as a reader quotes a p-value; below them "p < 0.0001", not a
+            // p of exactly 0.
+            let p = if p < 1e-4 {
+                "p < 0.0001".to_string()
+            } else {
+                format!("p = {p:.4}")
+            };
+            format!("One-way ANOVA of rating on condition: F({d1}, {d2}) = {f:.2}, {p}")
         }
         None => "One-way ANOVA: not enough ratings.".to_string(),
     }));
