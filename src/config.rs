@@ -143,6 +143,12 @@ impl Config {
             // w_true has one weight per feature of the world: the new world's default.
             self.oracle.w_true = crate::reward::wire::shown(&default_w_true(model)).to_vec();
             self.world.model = model.name().into();
+            // So have given prior signs: the new world's own.
+            self.world.prior_signs.clear();
+        }
+        if model != WorldModel::Road {
+            // The paper's and road-6's priors, exactly as they were.
+            self.world.prior_signs.clear();
         }
         self.posterior = posterior;
         self.synthesis.acquisition = acquisition;
@@ -323,6 +329,39 @@ mod tests {
         assert_eq!(accel(WorldModel::Road, 8), [0.0; 5]);
         assert_eq!(accel(WorldModel::Paper, 9), [0.0; 5]);
         assert_eq!(accel(WorldModel::RoadSix, 9), [0.0; 5]);
+    }
+
+    /// Given prior signs are refused unless one per feature and each −1, 0 or 1; `--preset
+    /// paper` and `road-6` clear them (their priors exactly), `default` keeps them.
+    #[test]
+    fn prior_signs_are_checked_and_presets_reproduce_their_priors() {
+        let with = |signs: &[i8]| {
+            let mut cfg = Config::default();
+            cfg.world.prior_signs = signs.to_vec();
+            cfg
+        };
+        let three = [-1, 0, 0, 1, -1, 0, 0, 0, 0, 0];
+        for bad in [
+            &[-1, 0, 0, 1, -1][..],
+            &[-1, 0, 0, 1, -1, 0, 0, 0, 0, 2][..],
+        ] {
+            let err = with(bad).validate("c.toml", "").expect_err("refused");
+            assert!(err.to_string().contains("world.prior_signs"), "{err}");
+        }
+        for (preset, kept) in [("default", true), ("paper", false), ("road-6", false)] {
+            let mut cfg = with(&three);
+            cfg.apply_preset(preset).expect("preset");
+            assert_eq!(cfg.world.prior_signs.is_empty(), !kept, "{preset}");
+            cfg.validate("c.toml", "").expect("valid");
+        }
+        // Unset, the key is not written: a journal's header reads as before it existed.
+        let header = serde_json::to_string(&Config::default()).expect("json");
+        assert!(!header.contains("prior_signs"), "{header}");
+        assert!(
+            serde_json::to_string(&with(&three))
+                .expect("json")
+                .contains("prior_signs")
+        );
     }
 
     fn shipped() -> (Config, String) {

@@ -392,4 +392,29 @@ mod tests {
         let mean = e.samples().mean();
         assert!(mean[1] >= 0.0 && mean[5] <= 0.0, "{mean:?}");
     }
+
+    /// `world.prior_signs` replaces the world's own signs: with road, heading and collision alone
+    /// the posterior samples keep those three and leave the rest free (a sample of the wrong sign
+    /// for the default's gap ≥ 0 appears), and the prior's draws (the plausible library's) keep
+    /// them too.
+    #[test]
+    fn given_prior_signs_replace_the_worlds_own() {
+        let three = [-1, 0, 0, 1, -1, 0, 0, 0, 0, 0];
+        let mut cfg = crate::config::Config::default();
+        cfg.world.prior_signs = three.to_vec();
+        let engine = cfg.validate("test", "").expect("valid").engine;
+        assert_eq!(engine.world.prior_signs()[..10], three);
+        let mut rng = crate::rng::Stream::new(3, crate::rng::Purpose::Run, 1);
+        let draws: Vec<_> = (0..200)
+            .map(|_| crate::reward::prior_direction_of(&engine.world, &mut rng))
+            .collect();
+        let signs = engine.world.prior_signs();
+        assert!(draws.iter().all(|w| crate::reward::allowed_by(&signs, w)));
+        assert!(draws.iter().any(|w| w[9] < 0.0), "gap free to be negative");
+        let e = Elicitation::new(EngineConfig { seed: 4, ..engine });
+        for w in &e.samples().w {
+            assert!(crate::reward::allowed_by(&signs, w), "{w:?}");
+        }
+        assert!(e.samples().w.iter().any(|w| w[9] < 0.0 || w[8] > 0.0));
+    }
 }

@@ -75,8 +75,12 @@ pub fn allowed_by(signs: &[i8; W_DIM], w: &Weights) -> bool {
 /// of the sphere the signs allow; the same draws as [`prior_direction`] where none are
 /// required). The plausible method's library draws its rewards so.
 pub fn prior_direction_of(world: &crate::world::World, rng: &mut crate::rng::Stream) -> Weights {
-    // The prior's signs include the undisputed ones, and folding is per entry: the same draw.
-    fold_signs(&undisputed_direction_of(world, rng), &world.prior_signs())
+    // Folding is per entry: where the prior's signs include the undisputed ones (every prior but
+    // one `world.prior_signs` gives), this is the draw `undisputed_direction_of` folded again.
+    fold_signs(
+        &prior_direction(world.feature_count(), rng),
+        &world.prior_signs(),
+    )
 }
 
 /// A reward direction drawn with the signs no driver disputes alone

@@ -92,6 +92,10 @@ pub struct World {
     /// Whether the road world's prior also knows [`road_features::SHAPE_SIGNS`]
     /// (`world.shape_signs`, journal format 7 on). No effect in `paper` and `road-6`.
     pub shape_signs: bool,
+    /// The signs the prior knows, one per feature, given in full (`world.prior_signs`; None, the
+    /// default: the world's own, [`World::prior_signs`]). For measuring what a prior's knowledge
+    /// buys (docs/results.md, "Could any prior make it 0?").
+    pub explicit_signs: Option<[i8; FEATURE_DIM]>,
 }
 
 impl Default for World {
@@ -109,6 +113,7 @@ impl Default for World {
             clear_ahead: limits::CLEAR_AHEAD,
             features_ahead: 0.0,
             shape_signs: true,
+            explicit_signs: None,
         }
     }
 }
@@ -144,8 +149,12 @@ impl World {
 
     /// The sign each weight must have under the posterior's prior (+1: ≥ 0, −1: ≤ 0, 0: either):
     /// the model's [`WorldModel::weight_signs`], and in the road world with `shape_signs` also
-    /// [`road_features::SHAPE_SIGNS`]. The plausible method's library draws its rewards here too.
+    /// [`road_features::SHAPE_SIGNS`]; or, where `world.prior_signs` gives them, those
+    /// ([`World::explicit_signs`]). The plausible method's library draws its rewards here too.
     pub fn prior_signs(&self) -> [i8; FEATURE_DIM] {
+        if let Some(signs) = self.explicit_signs {
+            return signs;
+        }
         let mut signs = self.model.weight_signs();
         if self.shape_signs && self.model == WorldModel::Road {
             let shape = pad_signs(&road_features::SHAPE_SIGNS);

@@ -93,6 +93,12 @@ pub struct WorldSection {
     /// speed deviation ≤ 0 (true from journal format 7; false before, when it knew five signs).
     /// See [`World::shape_signs`].
     pub shape_signs: bool,
+    /// The signs the prior knows, one per feature of the world (+1: the weight ≥ 0, −1: ≤ 0,
+    /// 0: either), in place of the world's own; empty (the default): the world's own
+    /// (`shape_signs` decides the road world's). Not written to a journal's header when empty,
+    /// so journals without it read as before. See [`World::explicit_signs`].
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub prior_signs: Vec<i8>,
 }
 
 impl Default for WorldSection {
@@ -109,6 +115,7 @@ impl Default for WorldSection {
             clear_ahead: super::limits::CLEAR_AHEAD,
             features_ahead: 0.0,
             shape_signs: true,
+            prior_signs: Vec::new(),
         }
     }
 }
@@ -139,6 +146,7 @@ impl WorldSection {
                 ),
             )
         })?;
+        let explicit_signs = self.checked_signs(model)?;
         Ok(World {
             model,
             dynamics: Dynamics {
@@ -153,6 +161,35 @@ impl WorldSection {
             clear_ahead: self.clear_ahead,
             features_ahead: self.features_ahead,
             shape_signs: self.shape_signs,
+            explicit_signs,
         })
+    }
+
+    /// `prior_signs` as the prior's signs: one per feature of `model`, each −1, 0 or +1; None
+    /// when empty.
+    fn checked_signs(&self, model: WorldModel) -> Result<Option<[i8; FEATURE_DIM]>, SettingError> {
+        if self.prior_signs.is_empty() {
+            return Ok(None);
+        }
+        let n = model.feature_count();
+        if self.prior_signs.len() != n {
+            return Err(SettingError::new(
+                "prior_signs",
+                format!(
+                    "{} signs for the {} world's {n} features: give one per feature, or none",
+                    self.prior_signs.len(),
+                    model.name()
+                ),
+            ));
+        }
+        if let Some(bad) = self.prior_signs.iter().find(|s| !(-1..=1).contains(*s)) {
+            return Err(SettingError::new(
+                "prior_signs",
+                format!("{bad} is not a sign: expected -1 (<= 0), 0 (either) or 1 (>= 0)"),
+            ));
+        }
+        let mut signs = [0; FEATURE_DIM];
+        signs[..n].copy_from_slice(&self.prior_signs);
+        Ok(Some(signs))
     }
 }
