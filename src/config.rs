@@ -139,15 +139,15 @@ impl Config {
                 ));
             }
         };
-        if self.world.model != model.name() {
+        let world_changes = self.world.model != model.name();
+        if world_changes {
             // w_true has one weight per feature of the world: the new world's default.
             self.oracle.w_true = crate::reward::wire::shown(&default_w_true(model)).to_vec();
             self.world.model = model.name().into();
-            // So have given prior signs: the new world's own.
-            self.world.prior_signs.clear();
         }
-        if model != WorldModel::Road {
-            // The paper's and road-6's priors, exactly as they were.
+        if world_changes || model != WorldModel::Road {
+            // Given prior signs have one per feature of their world; the paper's and road-6's
+            // priors are theirs exactly.
             self.world.prior_signs.clear();
         }
         self.posterior = posterior;

@@ -17,8 +17,8 @@
 //! scenario, and in the [`REFINED_SCENARIOS`] where the votes split most the drives of
 //! [`REFINED_PER_SCENARIO`] posterior samples (planned from the drive each voted for), are the
 //! candidates, and the best pair of a scenario by the acquisition is asked (A and B in random
-//! order). The generator holds no state between queries beyond the library, which is a function of the run's seed: a query depends
-//! only on the seed and the answers, as every other method's.
+//! order). The generator holds no state between queries beyond the library, which is a function
+//! of the run's seed: a query depends only on the seed and the answers, as every other method's.
 
 use super::{Context, Query, QueryGenerator, SynthesisConfig};
 use crate::plan::plan_quick;
