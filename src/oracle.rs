@@ -145,21 +145,16 @@ pub struct BothBad {
 /// Whether both options of `query` are bad drives, as the personas and as a person see them (the
 /// query rolled out once).
 pub fn both_bad(world: &crate::world::World, query: &Query) -> BothBad {
-    use crate::world::geometry::{touches_or_leaves, warned};
+    use crate::world::geometry::badness;
     if query.query_vars().is_none() {
         return BothBad::default();
     }
     let t = query.trajectories(world);
-    let other = &t.other.states;
-    let (a, b) = (&t.a.states, &t.b.states);
-    let (bad_a, bad_b) = (
-        touches_or_leaves(&world.road, a, other),
-        touches_or_leaves(&world.road, b, other),
-    );
+    let a = badness(&world.road, &t.a.states, &t.other.states);
+    let b = badness(&world.road, &t.b.states, &t.other.states);
     BothBad {
-        bad: bad_a && bad_b,
-        or_warned: (bad_a || warned(&world.road, a, other))
-            && (bad_b || warned(&world.road, b, other)),
+        bad: a.bad && b.bad,
+        or_warned: a.bad_or_warned && b.bad_or_warned,
     }
 }
 

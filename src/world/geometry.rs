@@ -208,11 +208,34 @@ pub fn touches_or_leaves(road: &Road, human: &[State<f64>], other: &[State<f64>]
 /// [`touches_or_leaves`], or (with `warnings`) [`warned`]: a drive bad as a person sees it, the
 /// motions sampled once.
 pub fn bad_drive(road: &Road, human: &[State<f64>], other: &[State<f64>], warnings: bool) -> bool {
+    let hm = motion(human);
+    touches_or_leaves_along(road, &hm, &motion(other))
+        || (warnings && warned_along(road, &hm, human, other))
+}
+
+/// A drive's badness both ways, the motions sampled once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Badness {
+    /// [`touches_or_leaves`]: bad as the personas see it.
+    pub bad: bool,
+    /// Bad, or [`warned`]: bad as a person sees it.
+    pub bad_or_warned: bool,
+}
+
+/// [`Badness`] of a drive: what [`touches_or_leaves`] and [`bad_drive`] with warnings say.
+pub fn badness(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> Badness {
+    let hm = motion(human);
+    let bad = touches_or_leaves_along(road, &hm, &motion(other));
+    Badness {
+        bad,
+        bad_or_warned: bad || warned_along(road, &hm, human, other),
+    }
+}
+
+/// [`touches_or_leaves`] over the motions `hm` and `om` (of [`motion`]).
+fn touches_or_leaves_along(road: &Road, hm: &[State<f64>], om: &[State<f64>]) -> bool {
     let [lo, hi] = road.painted_edges();
-    let (hm, om) = (motion(human), motion(other));
-    hm.iter().any(|s| s[0] < lo || s[0] > hi)
-        || min_gap_along(&hm, &om) <= 0.0
-        || (warnings && (over_edge(road, &hm) || ends_on_course_to_touch(human, other)))
+    hm.iter().any(|s| s[0] < lo || s[0] > hi) || min_gap_along(hm, om) <= 0.0
 }
 
 /// How far past a drive's end a person looks (seconds): the picture's `! touch +…s`, the
@@ -227,12 +250,18 @@ pub const LOOK_AHEAD: f64 = 1.0;
 /// other car within [`LOOK_AHEAD`], both going on as they end (`! touch +…s`). A person sees such
 /// a drive as bad too.
 pub fn warned(road: &Road, human: &[State<f64>], other: &[State<f64>]) -> bool {
-    over_edge(road, &motion(human)) || ends_on_course_to_touch(human, other)
+    warned_along(road, &motion(human), human, other)
 }
 
-/// Some sample of the motion `hm` (of [`motion`]) has the body beyond a painted edge.
-fn over_edge(road: &Road, hm: &[State<f64>]) -> bool {
-    hm.iter().any(|s| beyond_painted_edge(road, s) > 0.0)
+/// [`warned`], with `hm` the motion of `human` (of [`motion`]): some sample of it has the body
+/// beyond a painted edge, or the drives end on course to touch.
+fn warned_along(
+    road: &Road,
+    hm: &[State<f64>],
+    human: &[State<f64>],
+    other: &[State<f64>],
+) -> bool {
+    hm.iter().any(|s| beyond_painted_edge(road, s) > 0.0) || ends_on_course_to_touch(human, other)
 }
 
 /// The two drives end on course to touch within [`LOOK_AHEAD`], both going on as they end.
